@@ -1,0 +1,9 @@
+#include "pb/core/error.hpp"
+
+namespace pb {
+
+void require(bool condition, const std::string& message) {
+  if (!condition) throw Error(message);
+}
+
+}  // namespace pb

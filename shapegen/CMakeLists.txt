@@ -1,0 +1,26 @@
+# CGAL is confined to mesh_check.cpp, mesh_query.cpp and medial_axis.cpp; VTK to
+# export_vtk.cpp; assimp to mesh_io.cpp; NLopt to sphere_refine.cpp.
+add_library(pb_shapegen STATIC
+  src/tri_mesh.cpp
+  src/mass_properties.cpp
+  src/mesh_io.cpp
+  src/mesh_check.cpp
+  src/mesh_query.cpp
+  src/solid_grid.cpp
+  src/surface_sampling.cpp
+  src/medial_axis.cpp
+  src/greedy_cover.cpp
+  src/sphere_refine.cpp
+  src/clump_quality.cpp
+  src/clump_builder.cpp
+  src/clump_io.cpp
+  src/export_vtk.cpp
+  src/synthetic_grains.cpp)
+target_include_directories(pb_shapegen PUBLIC include PRIVATE src)
+target_link_libraries(pb_shapegen
+  PUBLIC pb_core Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE pb_warnings CGAL::CGAL assimp::assimp NLopt::nlopt_cxx OpenMP::OpenMP_CXX
+          VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+# CGAL's headers need no -frounding-math with Epick; keep its TUs at -O2 to save memory.
+set_source_files_properties(src/mesh_check.cpp src/mesh_query.cpp src/medial_axis.cpp
+  PROPERTIES COMPILE_OPTIONS "-O2")

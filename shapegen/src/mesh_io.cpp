@@ -1,0 +1,118 @@
+// assimp translation unit: file import, plus the binary STL writer.
+#include "pb/shapegen/mesh_io.hpp"
+
+#include <Eigen/Geometry>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fmt/format.h>
+#include <fstream>
+
+#include "pb/core/atomic_file.hpp"
+#include "pb/core/error.hpp"
+#include "pb/core/log.hpp"
+
+namespace pb::shapegen {
+namespace {
+
+std::string first_line(const std::string& s) {
+  auto p = s.find('\n');
+  auto line = s.substr(0, p);
+  while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+  return line.empty() ? "unknown error" : line;
+}
+
+TriMesh import_with_assimp(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw Error(fmt::format("shape: '{}' does not exist", name));
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw Error(fmt::format("shape: '{}' is not a regular file", name));
+  if (std::filesystem::file_size(path, ec) == 0)
+    throw Error(fmt::format("shape: '{}' is empty (0 bytes)", name));
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw Error(fmt::format("shape: cannot read '{}'", name));
+  }
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = importer.ReadFile(
+      name, aiProcess_Triangulate | aiProcess_DropNormals | aiProcess_JoinIdenticalVertices |
+                aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  if (!scene)
+    throw Error(fmt::format("shape: '{}' is not a readable mesh: {}", name,
+                            first_line(importer.GetErrorString())));
+  TriMesh mesh;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* am = scene->mMeshes[m];
+    const int base = static_cast<int>(mesh.vertices.size());
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      const auto& p = am->mVertices[v];
+      mesh.vertices.emplace_back(p.x, p.y, p.z);
+    }
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const aiFace& face = am->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      mesh.faces.push_back({base + static_cast<int>(face.mIndices[0]),
+                            base + static_cast<int>(face.mIndices[1]),
+                            base + static_cast<int>(face.mIndices[2])});
+    }
+  }
+  // An empty "solid ... endsolid" loads without complaint: check the counts ourselves.
+  if (mesh.faces.size() < 4 || mesh.vertices.size() < 4)
+    throw Error(fmt::format("shape: '{}' has {} triangles and {} vertices; a closed grain needs "
+                            "at least 4 of each",
+                            name, mesh.faces.size(), mesh.vertices.size()));
+  return mesh;
+}
+
+}  // namespace
+
+TriMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions& options,
+                  MeshReport* report) {
+  MeshReport local;
+  MeshReport& r = report ? *report : local;
+  TriMesh mesh = import_with_assimp(path);
+  r.input_vertices = static_cast<int>(mesh.vertices.size());
+  r.input_faces = static_cast<int>(mesh.faces.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+    if (!mesh.vertices[i].allFinite())
+      throw Error(fmt::format("shape: '{}' has a non-finite (NaN/inf) coordinate at vertex {}",
+                              path.string(), i));
+  if (!(options.metres_per_unit > 0.0) || !std::isfinite(options.metres_per_unit))
+    throw Error("shape: --units must give a positive finite scale");
+  scale_mesh(mesh, options.metres_per_unit);
+  validate_mesh(mesh, path.string(), options, r);
+  return mesh;
+}
+
+void write_stl_binary(const std::filesystem::path& path, const TriMesh& mesh,
+                      double metres_per_unit) {
+  write_file_atomic(path, [&](std::ostream& os) {
+    char header[80] = {};
+    std::snprintf(header, sizeof header, "powderbench binary STL");
+    os.write(header, 80);
+    const auto n = static_cast<std::uint32_t>(mesh.faces.size());
+    os.write(reinterpret_cast<const char*>(&n), 4);
+    for (const auto& f : mesh.faces) {
+      float buf[12];
+      const Eigen::Vector3d nrm = (mesh.vertices[f[1]] - mesh.vertices[f[0]])
+                                      .cross(mesh.vertices[f[2]] - mesh.vertices[f[0]])
+                                      .normalized();
+      for (int k = 0; k < 3; ++k) buf[k] = static_cast<float>(nrm[k]);
+      for (int v = 0; v < 3; ++v)
+        for (int k = 0; k < 3; ++k)
+          buf[3 + 3 * v + k] = static_cast<float>(mesh.vertices[f[v]][k] / metres_per_unit);
+      os.write(reinterpret_cast<const char*>(buf), sizeof buf);
+      const std::uint16_t attr = 0;
+      os.write(reinterpret_cast<const char*>(&attr), 2);
+    }
+  });
+}
+
+}  // namespace pb::shapegen

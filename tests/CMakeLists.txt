@@ -1,0 +1,15 @@
+include(GoogleTest)
+add_executable(pb_tests
+  core/atomic_file_test.cpp
+  shapegen/mass_properties_test.cpp
+  shapegen/union_properties_test.cpp
+  shapegen/medial_axis_test.cpp
+  shapegen/mesh_input_test.cpp
+  shapegen/clump_test.cpp
+  shapegen/exports_test.cpp)
+target_include_directories(pb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pb_tests PRIVATE pb_shapegen pb_core GTest::gtest_main pb_warnings
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+target_compile_definitions(pb_tests PRIVATE PB_CLI="$<TARGET_FILE:powderbench>")
+add_dependencies(pb_tests powderbench)
+gtest_discover_tests(pb_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
