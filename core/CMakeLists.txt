@@ -1,7 +1,12 @@
+# assimp is confined to mesh_file.cpp.
 add_library(pb_core STATIC
   src/error.cpp
   src/atomic_file.cpp
   src/units.cpp
-  src/log.cpp)
+  src/log.cpp
+  src/tri_mesh.cpp
+  src/mesh_file.cpp
+  src/mass_properties.cpp)
 target_include_directories(pb_core PUBLIC include)
-target_link_libraries(pb_core PUBLIC fmt::fmt PRIVATE pb_warnings)
+target_link_libraries(pb_core PUBLIC fmt::fmt Eigen3::Eigen
+  PRIVATE pb_warnings assimp::assimp OpenMP::OpenMP_CXX)

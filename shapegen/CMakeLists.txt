@@ -1,9 +1,7 @@
 # CGAL is confined to mesh_check.cpp, mesh_query.cpp and medial_axis.cpp; VTK to
-# export_vtk.cpp; assimp to mesh_io.cpp; NLopt to sphere_refine.cpp.
+# export_vtk.cpp; NLopt to sphere_refine.cpp (assimp lives in pb_core's mesh_file.cpp).
 add_library(pb_shapegen STATIC
-  src/tri_mesh.cpp
   src/mass_properties.cpp
-  src/mesh_io.cpp
   src/mesh_check.cpp
   src/mesh_query.cpp
   src/solid_grid.cpp
@@ -19,7 +17,7 @@ add_library(pb_shapegen STATIC
 target_include_directories(pb_shapegen PUBLIC include PRIVATE src)
 target_link_libraries(pb_shapegen
   PUBLIC pb_core Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE pb_warnings CGAL::CGAL assimp::assimp NLopt::nlopt_cxx OpenMP::OpenMP_CXX
+  PRIVATE pb_warnings CGAL::CGAL NLopt::nlopt_cxx OpenMP::OpenMP_CXX
           VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 # CGAL's headers need no -frounding-math with Epick; keep its TUs at -O2 to save memory.
 set_source_files_properties(src/mesh_check.cpp src/mesh_query.cpp src/medial_axis.cpp

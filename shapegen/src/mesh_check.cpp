@@ -160,4 +160,15 @@ void validate_mesh(TriMesh& mesh, const std::string& name, const MeshLoadOptions
   for (const auto& w : report.warnings) log::warn("'{}': {}", name, w);
 }
 
+TriMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions& options,
+                  MeshReport* report) {
+  MeshReport local;
+  MeshReport& r = report ? *report : local;
+  TriMesh mesh = read_mesh_file(path, options.metres_per_unit, "shape");
+  r.input_vertices = static_cast<int>(mesh.vertices.size());
+  r.input_faces = static_cast<int>(mesh.faces.size());
+  validate_mesh(mesh, path.string(), options, r);
+  return mesh;
+}
+
 }  // namespace pb::shapegen

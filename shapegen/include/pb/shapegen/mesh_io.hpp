@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "pb/core/mesh_file.hpp"
 #include "pb/shapegen/tri_mesh.hpp"
 
 namespace pb::shapegen {
@@ -35,8 +36,6 @@ TriMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions& opti
 void validate_mesh(TriMesh& mesh, const std::string& name, const MeshLoadOptions& options,
                    MeshReport& report);
 
-/// Binary STL writer (coordinates divided by `metres_per_unit`), written atomically.
-void write_stl_binary(const std::filesystem::path& path, const TriMesh& mesh,
-                      double metres_per_unit = 1e-3);
+using pb::write_stl_binary;
 
 }  // namespace pb::shapegen

@@ -1,12 +1,6 @@
 #pragma once
-#include <Eigen/Core>
+#include "pb/core/sphere.hpp"
 
 namespace pb::shapegen {
-
-/// One element sphere of a clump: centre [m] and radius [m].
-struct Sphere {
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  double radius = 0.0;
-};
-
+using pb::Sphere;
 }  // namespace pb::shapegen

@@ -1,8 +1,8 @@
-#include "pb/shapegen/tri_mesh.hpp"
+#include "pb/core/tri_mesh.hpp"
 
 #include <Eigen/Geometry>
 
-namespace pb::shapegen {
+namespace pb {
 
 void mesh_bounds(const TriMesh& mesh, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
   lo = hi = mesh.vertices.front();
@@ -25,4 +25,4 @@ double surface_area(const TriMesh& mesh) {
   return area;
 }
 
-}  // namespace pb::shapegen
+}  // namespace pb

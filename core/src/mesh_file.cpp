@@ -1,5 +1,5 @@
 // assimp translation unit: file import, plus the binary STL writer.
-#include "pb/shapegen/mesh_io.hpp"
+#include "pb/core/mesh_file.hpp"
 
 #include <Eigen/Geometry>
 #include <assimp/postprocess.h>
@@ -14,9 +14,8 @@
 
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
-#include "pb/core/log.hpp"
 
-namespace pb::shapegen {
+namespace pb {
 namespace {
 
 std::string first_line(const std::string& s) {
@@ -26,18 +25,18 @@ std::string first_line(const std::string& s) {
   return line.empty() ? "unknown error" : line;
 }
 
-TriMesh import_with_assimp(const std::filesystem::path& path) {
+TriMesh import_with_assimp(const std::filesystem::path& path, const std::string& what) {
   const std::string name = path.string();
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
-    throw Error(fmt::format("shape: '{}' does not exist", name));
+    throw Error(fmt::format("{}: '{}' does not exist", what, name));
   if (!std::filesystem::is_regular_file(path, ec))
-    throw Error(fmt::format("shape: '{}' is not a regular file", name));
+    throw Error(fmt::format("{}: '{}' is not a regular file", what, name));
   if (std::filesystem::file_size(path, ec) == 0)
-    throw Error(fmt::format("shape: '{}' is empty (0 bytes)", name));
+    throw Error(fmt::format("{}: '{}' is empty (0 bytes)", what, name));
   {
     std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw Error(fmt::format("shape: cannot read '{}'", name));
+    if (!probe) throw Error(fmt::format("{}: cannot read '{}'", what, name));
   }
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -45,7 +44,7 @@ TriMesh import_with_assimp(const std::filesystem::path& path) {
       name, aiProcess_Triangulate | aiProcess_DropNormals | aiProcess_JoinIdenticalVertices |
                 aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (!scene)
-    throw Error(fmt::format("shape: '{}' is not a readable mesh: {}", name,
+    throw Error(fmt::format("{}: '{}' is not a readable mesh: {}", what, name,
                             first_line(importer.GetErrorString())));
   TriMesh mesh;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
@@ -65,29 +64,24 @@ TriMesh import_with_assimp(const std::filesystem::path& path) {
   }
   // An empty "solid ... endsolid" loads without complaint: check the counts ourselves.
   if (mesh.faces.size() < 4 || mesh.vertices.size() < 4)
-    throw Error(fmt::format("shape: '{}' has {} triangles and {} vertices; a closed grain needs "
-                            "at least 4 of each",
-                            name, mesh.faces.size(), mesh.vertices.size()));
+    throw Error(fmt::format("{}: '{}' has {} triangles and {} vertices; a mesh needs at least 4 "
+                            "of each",
+                            what, name, mesh.faces.size(), mesh.vertices.size()));
   return mesh;
 }
 
 }  // namespace
 
-TriMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions& options,
-                  MeshReport* report) {
-  MeshReport local;
-  MeshReport& r = report ? *report : local;
-  TriMesh mesh = import_with_assimp(path);
-  r.input_vertices = static_cast<int>(mesh.vertices.size());
-  r.input_faces = static_cast<int>(mesh.faces.size());
+TriMesh read_mesh_file(const std::filesystem::path& path, double metres_per_unit,
+                       const std::string& what) {
+  if (!(metres_per_unit > 0.0) || !std::isfinite(metres_per_unit))
+    throw Error(fmt::format("{}: the unit scale must be positive and finite", what));
+  TriMesh mesh = import_with_assimp(path, what);
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
     if (!mesh.vertices[i].allFinite())
-      throw Error(fmt::format("shape: '{}' has a non-finite (NaN/inf) coordinate at vertex {}",
+      throw Error(fmt::format("{}: '{}' has a non-finite (NaN/inf) coordinate at vertex {}", what,
                               path.string(), i));
-  if (!(options.metres_per_unit > 0.0) || !std::isfinite(options.metres_per_unit))
-    throw Error("shape: --units must give a positive finite scale");
-  scale_mesh(mesh, options.metres_per_unit);
-  validate_mesh(mesh, path.string(), options, r);
+  scale_mesh(mesh, metres_per_unit);
   return mesh;
 }
 
@@ -115,4 +109,4 @@ void write_stl_binary(const std::filesystem::path& path, const TriMesh& mesh,
   });
 }
 
-}  // namespace pb::shapegen
+}  // namespace pb

@@ -1,0 +1,24 @@
+#pragma once
+/// Indexed triangle mesh, SI metres once loaded. Faces are counter-clockwise seen from
+/// outside (outward normals) after validation.
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+namespace pb {
+
+struct TriMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> faces;
+};
+
+/// Axis-aligned bounds of the vertices (mesh must be non-empty).
+void mesh_bounds(const TriMesh& mesh, Eigen::Vector3d& lo, Eigen::Vector3d& hi);
+
+/// Applies x -> scale * x to every vertex.
+void scale_mesh(TriMesh& mesh, double scale);
+
+/// Total surface area [m^2].
+double surface_area(const TriMesh& mesh);
+
+}  // namespace pb
