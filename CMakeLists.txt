@@ -29,10 +29,12 @@ find_package(NLopt REQUIRED)
 find_package(assimp REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(yaml-cpp REQUIRED)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
 add_subdirectory(core)
 add_subdirectory(shapegen)
+add_subdirectory(dem)
 add_subdirectory(app)
 
 if(PB_BUILD_TESTS)

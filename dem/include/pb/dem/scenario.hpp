@@ -1,0 +1,111 @@
+#pragma once
+/// A DEM scenario: everything a run needs, already validated and in SI units. Built from
+/// YAML/JSON by load_scenario() (schema in docs/dem.md) or in code by tests and lab tests.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pb/core/sphere.hpp"
+#include "pb/core/tri_mesh.hpp"
+#include "pb/dem/materials.hpp"
+
+namespace pb::dem {
+
+/// Rigid template: element spheres in the principal (body) frame, centroid at the origin.
+struct Shape {
+  std::string name;
+  std::vector<Sphere> spheres;
+  double volume = 0.0;                                     ///< union volume [m³]
+  Eigen::Vector3d inertia = Eigen::Vector3d::Zero();       ///< principal moments / density [m⁵]
+  double min_radius() const;
+  double max_radius() const;
+  double bounding_radius() const;                          ///< max |c| + r
+};
+
+/// Single sphere of radius r.
+Shape sphere_shape(const std::string& name, double r);
+/// Rigid clump from spheres in any frame: union mass properties (never the naive sum),
+/// moved into its principal frame.
+Shape clump_shape(const std::string& name, const std::vector<Sphere>& spheres);
+
+struct Particle {
+  int shape = 0, material = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();   ///< of the centre of mass
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< body → world
+};
+
+struct Factory {
+  int shape = 0, material = 0;
+  long count = 0;             ///< insert this many (count mode) ...
+  double mass_rate = 0.0;     ///< ... or this many kg/s ...
+  double total_mass = 0.0;    ///< ... up to this mass
+  Eigen::Vector3d region_min = Eigen::Vector3d::Zero(), region_max = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  double start = 0.0;
+  bool count_mode() const { return count > 0; }
+};
+
+/// Prescribed wall motion: displacement u(t) added to the wall's rest position.
+struct Motion {
+  enum class Kind { none, translate, vibrate } kind = Kind::none;
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< translate
+  double amplitude = 0.0, frequency = 0.0;              ///< vibrate: u = A sin(2πf (t − t0)) axis
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  double start = 0.0;
+  Eigen::Vector3d displacement(double t) const;
+  Eigen::Vector3d velocity_at(double t) const;
+};
+
+struct Wall {
+  enum class Kind { plane, box, cylinder, mesh } kind = Kind::plane;
+  std::string name;
+  int material = 0;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();  ///< plane; cylinder axis
+  double radius = 0.0;                                                                    ///< cylinder (particles inside)
+  Eigen::Vector3d min = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Zero();          ///< box
+  TriMesh mesh;                                                                           ///< mesh [m]
+  Motion motion;
+};
+
+struct Output {
+  double every = 0.0;             ///< seconds between snapshots (0: final only)
+  bool vtk = true, csv = true;
+  double checkpoint_every = 0.0;  ///< seconds between checkpoints (0: at the end only)
+  double progress_every = 2.0;    ///< wall-clock seconds between progress lines
+};
+
+struct Scenario {
+  std::filesystem::path source;   ///< file it came from (for messages), may be empty
+  unsigned long seed = 1;
+  Eigen::Vector3d gravity{0, 0, -9.81};
+  double time_step = 0.0;         ///< explicit dt, or ...
+  double rayleigh_fraction = 0.0; ///< ... this fraction of T_R (thesis eq. 3.3)
+  double duration = 0.0;
+  MaterialTable materials;
+  std::vector<Shape> shapes;
+  std::vector<Particle> particles;
+  std::vector<Factory> factories;
+  std::vector<Wall> walls;
+  Output output;
+  std::optional<Eigen::AlignedBox3d> domain;  ///< particles leaving it are removed
+  double max_overlap = 0.3;       ///< blow-up check: overlap / radius
+  /// Checks cross-references and values; throws pb::Error naming the key.
+  void check() const;
+};
+
+/// Rayleigh time step T_R = πR√(ρ/G)/(0.1631ν + 0.8766), thesis eq. 3.3.
+double rayleigh_time(double radius, const Material& m);
+/// dt the scenario asks for (explicit, or the fraction of the smallest T_R over every
+/// element sphere and its material).
+double resolve_time_step(const Scenario& s);
+
+/// Reads a YAML (or JSON) scenario; relative file paths are resolved from its folder.
+/// Unknown keys, wrong types, missing materials/pairs: pb::Error naming the key and file.
+Scenario load_scenario(const std::filesystem::path& path);
+
+}  // namespace pb::dem

@@ -1,0 +1,86 @@
+#pragma once
+/// The DEM engine: configure (Scenario) → initialise → step/run. Structure-of-arrays state,
+/// linked-cell neighbour list with a Verlet skin, contact history keyed by pair, OpenMP with
+/// per-thread force buffers reduced in a fixed order (same seed and thread count ⇒ same
+/// result, bit for bit, including across checkpoint/resume).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "pb/dem/scenario.hpp"
+
+namespace pb::dem {
+
+/// Rigid bodies (a sphere is a body with one element).
+struct BodyState {
+  std::vector<long> id;
+  std::vector<int> shape, material;
+  std::vector<Eigen::Vector3d> x, v, omega;   ///< centre of mass, velocity, angular velocity (world)
+  std::vector<Eigen::Vector3d> L;             ///< angular momentum (world)
+  std::vector<Eigen::Quaterniond> q;          ///< orientation body → world
+  std::vector<double> mass;
+  std::vector<Eigen::Vector3d> inertia;       ///< principal moments [kg m²]
+  std::vector<Eigen::Vector3d> force, torque; ///< last evaluated totals (incl. gravity)
+  std::size_t size() const { return id.size(); }
+};
+
+/// Element spheres, world frame.
+struct ElementState {
+  std::vector<int> body;
+  std::vector<Eigen::Vector3d> x;
+  std::vector<double> r;
+  std::size_t size() const { return body.size(); }
+};
+
+struct RunStats {
+  long steps = 0;
+  long lost = 0;            ///< bodies removed on leaving the domain
+  long inserted = 0;        ///< bodies inserted by factories
+  long neighbour_builds = 0;
+  double wall_seconds = 0.0;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(Scenario scenario);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Advances one time step. Throws pb::Error on blow-up (NaN, overlap beyond
+  /// scenario.max_overlap × radius) naming the likely cause.
+  void step();
+  /// Steps until time() >= t_end (within dt/2); calls `after_step` after each step.
+  void run_until(double t_end, const std::function<void()>& after_step = {});
+
+  double time() const;
+  double dt() const;
+  const Scenario& scenario() const;
+  const BodyState& bodies() const;
+  const ElementState& elements() const;
+  const RunStats& stats() const;
+  /// Translational + rotational kinetic energy [J].
+  double kinetic_energy() const;
+  /// Total angular momentum about the origin [kg m²/s].
+  Eigen::Vector3d angular_momentum() const;
+  /// Number of active sphere–sphere and sphere–wall contacts after the last step.
+  std::size_t contact_count() const;
+  /// Current displacement of wall w from its rest position.
+  Eigen::Vector3d wall_displacement(int w) const;
+  /// Adds a body now (used by tests and lab tests); returns its index.
+  int add_particle(const Particle& p);
+
+  /// Complete state for a bit-for-bit resume, written atomically.
+  void save_checkpoint(const std::filesystem::path& path) const;
+  /// Restores a checkpoint made from the same scenario.
+  void load_checkpoint(const std::filesystem::path& path);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pb::dem

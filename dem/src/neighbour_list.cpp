@@ -1,0 +1,92 @@
+#include "neighbour_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pb::dem {
+
+void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& r,
+                          const std::vector<int>& body, double reach, const std::vector<int>& new_to_old) {
+  const int n = static_cast<int>(x.size());
+  NeighbourList old;
+  std::swap(old.offset, offset);
+  std::swap(old.j, j);
+  std::swap(old.history, history);
+  ref_x = x;
+  offset.assign(n + 1, 0);
+  if (n == 0) return;
+  double rmax = 0.0;
+  Eigen::Vector3d lo = x[0], hi = x[0];
+  for (int i = 0; i < n; ++i) {
+    rmax = std::max(rmax, r[i]);
+    lo = lo.cwiseMin(x[i]);
+    hi = hi.cwiseMax(x[i]);
+  }
+  double cell = 2.0 * rmax + reach;
+  std::array<long, 3> dims{};
+  for (;;) {
+    for (int d = 0; d < 3; ++d) dims[d] = std::max(1L, static_cast<long>((hi[d] - lo[d]) / cell) + 1);
+    if (dims[0] * dims[1] * dims[2] <= 8L * n + 64) break;
+    cell *= 1.5;  // sparse cloud: bigger cells keep the grid small
+  }
+  auto cell_of = [&](const Eigen::Vector3d& p, int d) {
+    return std::min(dims[d] - 1, static_cast<long>((p[d] - lo[d]) / cell));
+  };
+  const long ncell = dims[0] * dims[1] * dims[2];
+  std::vector<long> cid(n);
+  std::vector<int> start(ncell + 1, 0), items(n);
+  for (int i = 0; i < n; ++i) {
+    cid[i] = cell_of(x[i], 0) + dims[0] * (cell_of(x[i], 1) + dims[1] * cell_of(x[i], 2));
+    ++start[cid[i] + 1];
+  }
+  for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int i = 0; i < n; ++i) items[fill[cid[i]]++] = i;  // stable: rows stay ordered
+  }
+  std::vector<std::vector<int>> rows(n);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (int i = 0; i < n; ++i) {
+    const long cx = cell_of(x[i], 0), cy = cell_of(x[i], 1), cz = cell_of(x[i], 2);
+    auto& row = rows[i];
+    for (long dz = -1; dz <= 1; ++dz)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dx = -1; dx <= 1; ++dx) {
+          const long X = cx + dx, Y = cy + dy, Z = cz + dz;
+          if (X < 0 || Y < 0 || Z < 0 || X >= dims[0] || Y >= dims[1] || Z >= dims[2]) continue;
+          const long c = X + dims[0] * (Y + dims[1] * Z);
+          for (int k = start[c]; k < start[c + 1]; ++k) {
+            const int q = items[k];
+            if (q <= i || body[q] == body[i]) continue;
+            const double lim = r[i] + r[q] + reach;
+            if ((x[q] - x[i]).squaredNorm() < lim * lim) row.push_back(q);
+          }
+        }
+    std::sort(row.begin(), row.end());
+  }
+  for (int i = 0; i < n; ++i) offset[i + 1] = offset[i] + static_cast<int>(rows[i].size());
+  j.resize(offset[n]);
+  history.assign(offset[n], ContactHistory{});
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    std::copy(rows[i].begin(), rows[i].end(), j.begin() + offset[i]);
+    const int oi = i < static_cast<int>(new_to_old.size()) ? new_to_old[i] : -1;
+    if (oi < 0 || oi + 1 >= static_cast<int>(old.offset.size())) continue;
+    const auto row_begin = old.j.begin() + old.offset[oi], row_end = old.j.begin() + old.offset[oi + 1];
+    for (int k = offset[i]; k < offset[i + 1]; ++k) {
+      const int oj = j[k] < static_cast<int>(new_to_old.size()) ? new_to_old[j[k]] : -1;
+      if (oj < 0) continue;
+      const auto it = std::lower_bound(row_begin, row_end, oj);
+      if (it != row_end && *it == oj) history[k] = old.history[it - old.j.begin()];
+    }
+  }
+}
+
+double NeighbourList::max_displacement(const std::vector<Eigen::Vector3d>& x) const {
+  if (x.size() != ref_x.size()) return 1e300;
+  double m = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) m = std::max(m, (x[i] - ref_x[i]).squaredNorm());
+  return std::sqrt(m);
+}
+
+}  // namespace pb::dem

@@ -1,0 +1,27 @@
+#pragma once
+// Linked-cell neighbour list with a Verlet skin: CSR rows (i < j, different bodies), each row
+// sorted by j, with the contact history of every pair carried across rebuilds.
+#include <Eigen/Core>
+#include <vector>
+
+#include "pb/dem/contact_law.hpp"
+
+namespace pb::dem {
+
+struct NeighbourList {
+  std::vector<int> offset;               ///< row starts, size n+1
+  std::vector<int> j;                    ///< partner element
+  std::vector<ContactHistory> history;   ///< per pair
+  std::vector<Eigen::Vector3d> ref_x;    ///< element positions at the last build
+
+  /// Rebuilds for elements at x with radii r and owners body; pairs closer than
+  /// r_i + r_j + reach. `new_to_old[i]` maps to the element index of the previous build
+  /// (−1: new element), so histories follow their pairs.
+  void build(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& r,
+             const std::vector<int>& body, double reach, const std::vector<int>& new_to_old);
+  /// Largest displacement since the last build.
+  double max_displacement(const std::vector<Eigen::Vector3d>& x) const;
+  std::size_t pairs() const { return j.size(); }
+};
+
+}  // namespace pb::dem

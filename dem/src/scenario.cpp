@@ -1,0 +1,129 @@
+#include "pb/dem/scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "pb/core/error.hpp"
+#include "pb/core/mass_properties.hpp"
+
+namespace pb::dem {
+
+double Shape::min_radius() const {
+  double r = 1e300;
+  for (const auto& s : spheres) r = std::min(r, s.radius);
+  return r;
+}
+double Shape::max_radius() const {
+  double r = 0.0;
+  for (const auto& s : spheres) r = std::max(r, s.radius);
+  return r;
+}
+double Shape::bounding_radius() const {
+  double r = 0.0;
+  for (const auto& s : spheres) r = std::max(r, s.centre.norm() + s.radius);
+  return r;
+}
+
+Shape sphere_shape(const std::string& name, double r) {
+  Shape s;
+  s.name = name;
+  s.spheres = {Sphere{Eigen::Vector3d::Zero(), r}};
+  s.volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  s.inertia = Eigen::Vector3d::Constant(0.4 * s.volume * r * r);
+  return s;
+}
+
+Shape clump_shape(const std::string& name, const std::vector<Sphere>& spheres) {
+  if (spheres.size() == 1) {
+    Shape s = sphere_shape(name, spheres[0].radius);
+    return s;
+  }
+  const MassProperties mp = sphere_union_mass_properties(spheres, 64);
+  const PrincipalFrame f = principal_frame(mp);
+  Shape s;
+  s.name = name;
+  s.volume = mp.volume;
+  s.inertia = f.moments;
+  for (const auto& sp : spheres) s.spheres.push_back({f.rotation.transpose() * (sp.centre - f.translation), sp.radius});
+  return s;
+}
+
+Eigen::Vector3d Motion::displacement(double t) const {
+  if (kind == Kind::none || t <= start) return Eigen::Vector3d::Zero();
+  if (kind == Kind::translate) return velocity * (t - start);
+  return amplitude * std::sin(2.0 * std::numbers::pi * frequency * (t - start)) * axis.normalized();
+}
+
+Eigen::Vector3d Motion::velocity_at(double t) const {
+  if (kind == Kind::none || t <= start) return Eigen::Vector3d::Zero();
+  if (kind == Kind::translate) return velocity;
+  const double w = 2.0 * std::numbers::pi * frequency;
+  return amplitude * w * std::cos(w * (t - start)) * axis.normalized();
+}
+
+double rayleigh_time(double radius, const Material& m) {
+  return std::numbers::pi * radius * std::sqrt(m.density / m.shear_modulus) / (0.1631 * m.poisson + 0.8766);
+}
+
+double resolve_time_step(const Scenario& s) {
+  if (s.time_step > 0.0) return s.time_step;
+  double tr = 1e300;
+  std::vector<char> used_pair(s.shapes.size() * s.materials.size(), 0);
+  auto consider = [&](int shape, int mat) {
+    tr = std::min(tr, rayleigh_time(s.shapes[shape].min_radius(), s.materials.material(mat)));
+  };
+  for (const auto& p : s.particles) consider(p.shape, p.material);
+  for (const auto& f : s.factories) consider(f.shape, f.material);
+  if (tr == 1e300)
+    for (std::size_t sh = 0; sh < s.shapes.size(); ++sh)
+      for (std::size_t m = 0; m < s.materials.size(); ++m) consider(static_cast<int>(sh), static_cast<int>(m));
+  return s.rayleigh_fraction * tr;
+}
+
+void Scenario::check() const {
+  const std::string where = source.empty() ? "scenario" : source.string();
+  auto fail = [&](const std::string& msg) { throw Error(fmt::format("{}: {}", where, msg)); };
+  if (!(duration > 0) || !std::isfinite(duration)) fail("duration must be > 0 (s)");
+  if (!(time_step > 0) && !(rayleigh_fraction > 0 && rayleigh_fraction <= 1))
+    fail("time_step must be > 0 (s) or {rayleigh_fraction: f} with 0 < f <= 1");
+  if (!gravity.allFinite()) fail("gravity must be finite");
+  if (shapes.empty()) fail("shapes: at least one shape is needed");
+  for (const auto& s : shapes)
+    for (const auto& sp : s.spheres)
+      if (!(sp.radius > 0) || !sp.centre.allFinite()) fail(fmt::format("shapes.{}: spheres need r > 0 and finite centres", s.name));
+  std::vector<int> used_materials;
+  auto use = [&](int m) {
+    if (std::find(used_materials.begin(), used_materials.end(), m) == used_materials.end()) used_materials.push_back(m);
+  };
+  for (const auto& p : particles) use(p.material);
+  for (const auto& f : factories) use(f.material);
+  std::vector<int> particle_materials = used_materials;
+  materials.require_pairs(particle_materials, where + ": interactions");
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    for (int m : particle_materials)
+      if (!materials.has_pair(m, walls[w].material))
+        fail(fmt::format("interactions: no interaction for the material pair [{}, {}] (walls[{}])",
+                         materials.material(m).name, materials.material(walls[w].material).name, w));
+  for (std::size_t i = 0; i < factories.size(); ++i) {
+    const auto& f = factories[i];
+    if (!f.count_mode() && !(f.mass_rate > 0 && f.total_mass > 0))
+      fail(fmt::format("factories[{}]: give count > 0, or mass_rate > 0 and total_mass > 0", i));
+    if (!(f.region_max.array() > f.region_min.array()).all())
+      fail(fmt::format("factories[{}].region: box max must exceed min on every axis", i));
+  }
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const auto& wall = walls[w];
+    if (wall.kind == Wall::Kind::plane && !(wall.normal.norm() > 0)) fail(fmt::format("walls[{}].plane.normal must be non-zero", w));
+    if (wall.kind == Wall::Kind::cylinder && !(wall.radius > 0 && wall.normal.norm() > 0))
+      fail(fmt::format("walls[{}].cylinder needs radius > 0 and a non-zero axis", w));
+    if (wall.kind == Wall::Kind::box && !(wall.max.array() > wall.min.array()).all())
+      fail(fmt::format("walls[{}].box: max must exceed min on every axis", w));
+    if (wall.motion.kind == Motion::Kind::vibrate && !(wall.motion.frequency > 0 && wall.motion.axis.norm() > 0))
+      fail(fmt::format("walls[{}].motion: vibrate needs frequency > 0 and a non-zero axis", w));
+  }
+  if (!(max_overlap > 0)) fail("max_overlap must be > 0");
+}
+
+}  // namespace pb::dem

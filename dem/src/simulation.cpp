@@ -1,0 +1,725 @@
+// The DEM engine: velocity-Verlet (kick–drift–kick) translation, angular momentum with a
+// midpoint quaternion update for rigid clumps, Hertz–Mindlin/JKR contacts between element
+// spheres, plane and triangle-mesh walls, factories, domain removal and checkpoints.
+#include "pb/dem/simulation.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "mesh_wall.hpp"
+#include "neighbour_list.hpp"
+#include "pb/core/atomic_file.hpp"
+#include "pb/core/error.hpp"
+#include "pb/dem/contact_law.hpp"
+
+namespace pb::dem {
+namespace {
+
+/// exp map: rotation by the vector θ = ω dt, as a unit quaternion.
+Eigen::Quaterniond rotation_quaternion(const Eigen::Vector3d& theta) {
+  const double angle = theta.norm();
+  if (angle < 1e-300) return Eigen::Quaterniond::Identity();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, theta / angle));
+}
+
+/// Analytic wall: a plane (radius 0; normal towards the particles) or the inside of an
+/// infinite cylinder (point on the axis, normal = axis direction, radius > 0).
+struct PlaneWall {
+  int wall;
+  Eigen::Vector3d point, normal;
+  double radius = 0.0;
+};
+
+struct MeshWall {
+  int wall;
+  TriangleGrid grid;
+};
+
+struct MeshContactMemory {
+  long key;  ///< (mesh wall index << 32) | triangle
+  ContactHistory history;
+};
+
+/// Below this many elements/bodies a loop runs on one thread (fork/join costs more).
+constexpr std::size_t kParallelMin = 512;
+
+struct FactoryState {
+  long inserted = 0;
+  double mass = 0.0;
+  long next_attempt_step = 0;
+};
+
+}  // namespace
+
+struct Simulation::Impl {
+  Scenario sc;
+  double dt = 0.0, t = 0.0;
+  long step_index = 0;
+  RunStats stats;
+  BodyState b;
+  ElementState e;
+  std::vector<int> e_local;       // element index within its shape
+  std::vector<int> body_first;    // first element of each body (elements of a body are contiguous)
+  long next_id = 0;
+
+  std::vector<PlaneWall> planes;
+  std::vector<MeshWall> meshes;
+  NeighbourList nl;
+  double skin = 0.0, reach = 0.0;
+  std::vector<ContactHistory> plane_history;              // element × plane
+  std::vector<std::vector<int>> mesh_candidates;          // element → (mesh << 24 | tri) keys; see below
+  std::vector<std::vector<MeshContactMemory>> mesh_memory;
+  std::vector<Eigen::Vector3d> mesh_ref_disp;
+  bool rebuild_needed = true;
+  std::vector<int> pending_new_to_old;
+
+  std::vector<FactoryState> factories;
+  std::mt19937_64 rng;
+
+  std::vector<std::vector<Eigen::Vector3d>> tf, tt;  // per-thread force/torque buffers
+  std::size_t contacts = 0;
+
+  // ---- set-up ----------------------------------------------------------------------
+  void setup() {
+    sc.check();
+    dt = resolve_time_step(sc);
+    rng.seed(sc.seed);
+    double rmax = 0.0, jkr = 0.0;
+    for (const auto& s : sc.shapes) rmax = std::max(rmax, s.max_radius());
+    for (std::size_t a = 0; a < sc.materials.size(); ++a)
+      for (std::size_t c = 0; c < sc.materials.size(); ++c)
+        if (sc.materials.has_pair(a, c) && sc.materials.law(a, c).gamma > 0.0)
+          jkr = std::max(jkr, -jkr_break_overlap(rmax / 2, sc.materials.law(a, c).E_star, sc.materials.law(a, c).gamma));
+    skin = 0.25 * rmax;
+    reach = skin + 1.5 * jkr;
+    for (int w = 0; w < static_cast<int>(sc.walls.size()); ++w) {
+      const auto& wall = sc.walls[w];
+      if (wall.kind == Wall::Kind::plane) {
+        planes.push_back({w, wall.point, wall.normal.normalized()});
+      } else if (wall.kind == Wall::Kind::cylinder) {
+        planes.push_back({w, wall.point, wall.normal.normalized(), wall.radius});
+      } else if (wall.kind == Wall::Kind::box) {
+        for (int d = 0; d < 3; ++d) {
+          Eigen::Vector3d n = Eigen::Vector3d::Zero();
+          n[d] = 1.0;
+          planes.push_back({w, wall.min, n});
+          planes.push_back({w, wall.max, -n});
+        }
+      } else {
+        meshes.push_back({w, TriangleGrid(wall.mesh, 2.0 * (rmax + skin))});
+      }
+    }
+    mesh_ref_disp.assign(meshes.size(), Eigen::Vector3d::Zero());
+    factories.resize(sc.factories.size());
+    for (const auto& p : sc.particles) append_body(p);
+    pending_new_to_old.clear();
+    rebuild();
+    compute_forces();
+  }
+
+  // ---- bodies ----------------------------------------------------------------------
+  int append_body(const Particle& p) {
+    const Shape& s = sc.shapes[p.shape];
+    const double rho = sc.materials.material(p.material).density;
+    b.id.push_back(next_id++);
+    b.shape.push_back(p.shape);
+    b.material.push_back(p.material);
+    b.x.push_back(p.position);
+    b.v.push_back(p.velocity);
+    b.q.push_back(p.orientation.normalized());
+    b.mass.push_back(rho * s.volume);
+    b.inertia.push_back(rho * s.inertia);
+    const Eigen::Matrix3d R = b.q.back().toRotationMatrix();
+    b.omega.push_back(p.angular_velocity);
+    b.L.push_back(R * (rho * s.inertia).asDiagonal() * R.transpose() * p.angular_velocity);
+    b.force.push_back(b.mass.back() * sc.gravity);
+    b.torque.push_back(Eigen::Vector3d::Zero());
+    body_first.push_back(static_cast<int>(e.size()));
+    for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k) {
+      e.body.push_back(static_cast<int>(b.size()) - 1);
+      e.x.push_back(p.position + R * s.spheres[k].centre);
+      e.r.push_back(s.spheres[k].radius);
+      e_local.push_back(k);
+      plane_history.insert(plane_history.end(), planes.size(), ContactHistory{});
+      mesh_memory.emplace_back();
+      mesh_candidates.emplace_back();
+    }
+    rebuild_needed = true;
+    return static_cast<int>(b.size()) - 1;
+  }
+
+  /// Removes the bodies flagged in `gone`, keeping the order of the rest.
+  void remove_bodies(const std::vector<char>& gone) {
+    BodyState nb;
+    ElementState ne;
+    std::vector<int> nlocal, nfirst, new_to_old;
+    std::vector<ContactHistory> nplane;
+    std::vector<std::vector<MeshContactMemory>> nmem;
+    std::vector<std::vector<int>> ncand;
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      if (gone[i]) continue;
+      nb.id.push_back(b.id[i]);
+      nb.shape.push_back(b.shape[i]);
+      nb.material.push_back(b.material[i]);
+      nb.x.push_back(b.x[i]);
+      nb.v.push_back(b.v[i]);
+      nb.omega.push_back(b.omega[i]);
+      nb.L.push_back(b.L[i]);
+      nb.q.push_back(b.q[i]);
+      nb.mass.push_back(b.mass[i]);
+      nb.inertia.push_back(b.inertia[i]);
+      nb.force.push_back(b.force[i]);
+      nb.torque.push_back(b.torque[i]);
+      nfirst.push_back(static_cast<int>(ne.size()));
+      const int ne_body = static_cast<int>(nb.size()) - 1;
+      const int count = static_cast<int>(sc.shapes[b.shape[i]].spheres.size());
+      for (int k = 0; k < count; ++k) {
+        const int old = body_first[i] + k;
+        ne.body.push_back(ne_body);
+        ne.x.push_back(e.x[old]);
+        ne.r.push_back(e.r[old]);
+        nlocal.push_back(e_local[old]);
+        new_to_old.push_back(old);
+        nplane.insert(nplane.end(), plane_history.begin() + old * planes.size(),
+                      plane_history.begin() + (old + 1) * planes.size());
+        nmem.push_back(std::move(mesh_memory[old]));
+        ncand.push_back(std::move(mesh_candidates[old]));
+      }
+    }
+    b = std::move(nb);
+    e = std::move(ne);
+    e_local = std::move(nlocal);
+    body_first = std::move(nfirst);
+    plane_history = std::move(nplane);
+    mesh_memory = std::move(nmem);
+    mesh_candidates = std::move(ncand);
+    pending_new_to_old = std::move(new_to_old);
+    rebuild_needed = true;
+  }
+
+  // ---- neighbours --------------------------------------------------------------------
+  void rebuild() {
+    std::vector<int> map = pending_new_to_old;
+    if (map.empty()) {
+      map.resize(e.size());
+      const int known = static_cast<int>(nl.offset.empty() ? 0 : nl.offset.size() - 1);
+      for (int i = 0; i < static_cast<int>(e.size()); ++i) map[i] = i < known ? i : -1;
+    }
+    nl.build(e.x, e.r, e.body, reach, map);
+    pending_new_to_old.clear();
+    // Mesh candidates: triangles within r + reach of each element.
+    for (std::size_t m = 0; m < meshes.size(); ++m) mesh_ref_disp[m] = sc.walls[meshes[m].wall].motion.displacement(t);
+#pragma omp parallel
+    {
+      std::vector<int> tris;
+#pragma omp for schedule(dynamic, 256)
+      for (int i = 0; i < static_cast<int>(e.size()); ++i) {
+        auto& cand = mesh_candidates[i];
+        cand.clear();
+        for (std::size_t m = 0; m < meshes.size(); ++m) {
+          const Eigen::Vector3d p = e.x[i] - mesh_ref_disp[m];
+          const TriMesh& mesh = sc.walls[meshes[m].wall].mesh;
+          meshes[m].grid.query(p, e.r[i] + reach, tris);
+          for (int f : tris)
+            if ((closest_point_on_triangle(mesh, f, p).point - p).norm() < e.r[i] + reach)
+              cand.push_back(static_cast<int>(m << 24) | f);
+        }
+      }
+    }
+    ++stats.neighbour_builds;
+    rebuild_needed = false;
+  }
+
+  bool needs_rebuild() const {
+    if (rebuild_needed) return true;
+    if (nl.max_displacement(e.x) > 0.5 * skin) return true;
+    for (std::size_t m = 0; m < meshes.size(); ++m)
+      if ((sc.walls[meshes[m].wall].motion.displacement(t) - mesh_ref_disp[m]).norm() > 0.5 * skin) return true;
+    return false;
+  }
+
+  // ---- forces ------------------------------------------------------------------------
+  // Velocities at the force evaluation time t+dt, predicted from the half-step values with
+  // the previous forces (second-order accurate damping; plain half-step velocities bias
+  // strongly damped impacts by several per cent).
+  std::vector<Eigen::Vector3d> v_eval, w_eval;
+
+  void predict_velocities() {
+    v_eval.resize(b.size());
+    w_eval.resize(b.size());
+#pragma omp parallel for schedule(static) if (b.size() > kParallelMin)
+    for (int i = 0; i < static_cast<int>(b.size()); ++i) {
+      v_eval[i] = b.v[i] + b.force[i] * (0.5 * dt / b.mass[i]);
+      const Eigen::Matrix3d R = b.q[i].toRotationMatrix();
+      w_eval[i] = R * (R.transpose() * (b.L[i] + 0.5 * dt * b.torque[i])).cwiseQuotient(b.inertia[i]);
+    }
+  }
+
+  Eigen::Vector3d point_velocity(int body, const Eigen::Vector3d& p) const {
+    return v_eval[body] + w_eval[body].cross(p - b.x[body]);
+  }
+
+  /// Applies one contact on element i (body bi) at point xc; other body bj (−1: wall).
+  void apply(int tid, int bi, int bj, const Eigen::Vector3d& xc, const ContactResult& c, const PairLaw& law) {
+    auto& F = tf[tid];
+    auto& T = tt[tid];
+    F[bi] += c.force;
+    T[bi] += (xc - b.x[bi]).cross(c.force);
+    auto roll = [&](int body) {
+      const double lever = (xc - b.x[body]).norm();
+      Eigen::Vector3d tr = rolling_torque(law.mu_r, c.fn_magnitude, lever, w_eval[body]);
+      // A constant torque must not reverse the spin within one step (it would chatter).
+      const double cap = b.L[body].norm() / dt;
+      const double len = tr.norm();
+      if (len > cap) tr *= cap / len;
+      T[body] += tr;
+    };
+    if (law.mu_r > 0.0) roll(bi);
+    if (bj >= 0) {
+      F[bj] -= c.force;
+      T[bj] -= (xc - b.x[bj]).cross(c.force);
+      if (law.mu_r > 0.0) roll(bj);
+    }
+  }
+
+  void compute_forces() {
+    predict_velocities();
+    const int threads = e.size() > kParallelMin ? omp_get_max_threads() : 1;
+    tf.resize(threads);
+    tt.resize(threads);
+    const std::size_t nb = b.size();
+    std::size_t n_contacts = 0;
+    double worst = 0.0;
+#pragma omp parallel reduction(+ : n_contacts) reduction(max : worst) if (e.size() > kParallelMin)
+    {
+      const int tid = omp_get_thread_num();
+      tf[tid].assign(nb, Eigen::Vector3d::Zero());
+      tt[tid].assign(nb, Eigen::Vector3d::Zero());
+      std::vector<MeshTouch> touches;
+      std::vector<MeshContactMemory> memory;
+#pragma omp for schedule(static)
+      for (int i = 0; i < static_cast<int>(e.size()); ++i) {
+        const int bi = e.body[i];
+        const int mi = b.material[bi];
+        // element–element
+        for (int k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+          const int j = nl.j[k];
+          const int bj = e.body[j];
+          const PairLaw& law = sc.materials.law(mi, b.material[bj]);
+          const Eigen::Vector3d d = e.x[i] - e.x[j];
+          const double dist = d.norm();
+          const double delta = e.r[i] + e.r[j] - dist;
+          ContactHistory& h = nl.history[k];
+          if (delta <= 0.0 && !h.bonded) {
+            h.xi.setZero();
+            continue;
+          }
+          ContactKinematics kin;
+          kin.n = d / dist;
+          kin.delta = delta;
+          kin.R_eff = e.r[i] * e.r[j] / (e.r[i] + e.r[j]);
+          kin.m_eff = b.mass[bi] * b.mass[bj] / (b.mass[bi] + b.mass[bj]);
+          const Eigen::Vector3d xc = e.x[i] - (e.r[i] - 0.5 * delta) * kin.n;
+          kin.v_rel = point_velocity(bi, xc) - point_velocity(bj, xc);
+          const ContactResult c = evaluate_contact(law, kin, dt, h);
+          if (!c.active) continue;
+          ++n_contacts;
+          worst = std::max(worst, delta / std::min(e.r[i], e.r[j]));
+          apply(tid, bi, bj, xc, c, law);
+        }
+        // element–plane
+        for (std::size_t p = 0; p < planes.size(); ++p) {
+          const auto& pw = planes[p];
+          const Wall& wall = sc.walls[pw.wall];
+          const PairLaw& law = sc.materials.law(mi, wall.material);
+          const Eigen::Vector3d rel = e.x[i] - pw.point - wall.motion.displacement(t);
+          Eigen::Vector3d normal = pw.normal;
+          double dist = rel.dot(pw.normal);
+          if (pw.radius > 0.0) {  // inside a cylinder: distance to the mantle, normal inwards
+            const Eigen::Vector3d radial = rel - dist * pw.normal;
+            const double rho = radial.norm();
+            dist = pw.radius - rho;
+            normal = rho > 0.0 ? Eigen::Vector3d(-radial / rho) : Eigen::Vector3d::UnitX();
+          }
+          const double delta = e.r[i] - dist;
+          ContactHistory& h = plane_history[i * planes.size() + p];
+          if (delta <= 0.0 && !h.bonded) {
+            h.xi.setZero();
+            continue;
+          }
+          ContactKinematics kin{normal, delta, e.r[i], b.mass[bi], Eigen::Vector3d::Zero()};
+          const Eigen::Vector3d xc = e.x[i] - (e.r[i] - 0.5 * delta) * kin.n;
+          kin.v_rel = point_velocity(bi, xc) - wall.motion.velocity_at(t);
+          const ContactResult c = evaluate_contact(law, kin, dt, h);
+          if (!c.active) continue;
+          ++n_contacts;
+          worst = std::max(worst, delta / e.r[i]);
+          apply(tid, bi, -1, xc, c, law);
+        }
+        // element–mesh
+        if (!mesh_candidates[i].empty() || !mesh_memory[i].empty()) {
+          memory.clear();
+          for (std::size_t m = 0; m < meshes.size(); ++m) {
+            const Wall& wall = sc.walls[meshes[m].wall];
+            const Eigen::Vector3d p = e.x[i] - wall.motion.displacement(t);
+            touches.clear();
+            for (int key : mesh_candidates[i]) {
+              if (static_cast<std::size_t>(key >> 24) != m) continue;
+              const int f = key & 0xFFFFFF;
+              const ClosestPoint cp = closest_point_on_triangle(wall.mesh, f, p);
+              const double dist = (p - cp.point).norm();
+              if (dist < e.r[i] + reach && dist > 0.0) touches.push_back({f, cp, dist});
+            }
+            resolve_mesh_touches(wall.mesh, p, touches);
+            const PairLaw& law = sc.materials.law(mi, wall.material);
+            for (const auto& tch : touches) {
+              const long key = (static_cast<long>(m) << 32) | tch.triangle;
+              ContactHistory h;
+              for (const auto& old : mesh_memory[i])
+                if (old.key == key) h = old.history;
+              const double delta = e.r[i] - tch.distance;
+              if (delta <= 0.0 && !h.bonded) continue;
+              ContactKinematics kin;
+              kin.n = (p - tch.cp.point) / tch.distance;
+              kin.delta = delta;
+              kin.R_eff = e.r[i];
+              kin.m_eff = b.mass[bi];
+              const Eigen::Vector3d xc = e.x[i] - (e.r[i] - 0.5 * delta) * kin.n;
+              kin.v_rel = point_velocity(bi, xc) - wall.motion.velocity_at(t);
+              const ContactResult c = evaluate_contact(law, kin, dt, h);
+              if (!c.active) continue;
+              memory.push_back({key, h});
+              ++n_contacts;
+              worst = std::max(worst, delta / e.r[i]);
+              apply(tid, bi, -1, xc, c, law);
+            }
+          }
+          mesh_memory[i] = memory;
+        }
+      }
+    }
+    contacts = n_contacts;
+    // Fixed-order reduction over threads, plus gravity.
+    for (std::size_t i = 0; i < nb; ++i) {
+      Eigen::Vector3d F = b.mass[i] * sc.gravity, T = Eigen::Vector3d::Zero();
+      for (int k = 0; k < threads; ++k) {
+        F += tf[k][i];
+        T += tt[k][i];
+      }
+      b.force[i] = F;
+      b.torque[i] = T;
+    }
+    if (worst > sc.max_overlap)
+      throw Error(fmt::format("dem: blow-up at t = {:.6g} s: an overlap reached {:.0f} % of a sphere radius "
+                              "(limit {:.0f} %); the time step {:.3g} s is probably too large for the stiffness, "
+                              "or particles were inserted overlapping",
+                              t, 100 * worst, 100 * sc.max_overlap, dt));
+  }
+
+  // ---- integration -------------------------------------------------------------------
+  /// World angular velocity from angular momentum: ω = R I⁻¹ Rᵀ L.
+  Eigen::Vector3d omega_of(int i, const Eigen::Quaterniond& q) const {
+    const Eigen::Matrix3d R = q.toRotationMatrix();
+    return R * (R.transpose() * b.L[i]).cwiseQuotient(b.inertia[i]);
+  }
+
+  void kick(double h) {
+#pragma omp parallel for schedule(static) if (b.size() > kParallelMin)
+    for (int i = 0; i < static_cast<int>(b.size()); ++i) {
+      b.v[i] += b.force[i] * (h / b.mass[i]);
+      b.L[i] += b.torque[i] * h;
+      b.omega[i] = omega_of(i, b.q[i]);
+    }
+  }
+
+  void drift() {
+#pragma omp parallel for schedule(static) if (b.size() > kParallelMin)
+    for (int i = 0; i < static_cast<int>(b.size()); ++i) {
+      b.x[i] += b.v[i] * dt;
+      // Midpoint rule: orientation at t + dt/2 gives ω for the full rotation.
+      const Eigen::Quaterniond q_half = (rotation_quaternion(b.omega[i] * (0.5 * dt)) * b.q[i]).normalized();
+      const Eigen::Vector3d w_half = omega_of(i, q_half);
+      b.q[i] = (rotation_quaternion(w_half * dt) * b.q[i]).normalized();
+      b.omega[i] = omega_of(i, b.q[i]);
+      const Eigen::Matrix3d R = b.q[i].toRotationMatrix();
+      const auto& s = sc.shapes[b.shape[i]];
+      for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k)
+        e.x[body_first[i] + k] = b.x[i] + R * s.spheres[k].centre;
+    }
+  }
+
+  void check_finite() const {
+    for (std::size_t i = 0; i < b.size(); ++i)
+      if (!b.x[i].allFinite() || !b.v[i].allFinite())
+        throw Error(fmt::format("dem: blow-up at t = {:.6g} s: body {} has a non-finite position or velocity; "
+                                "the time step {:.3g} s is probably too large for the stiffness",
+                                t, b.id[i], dt));
+  }
+
+  void remove_escaped() {
+    if (!sc.domain) return;
+    std::vector<char> gone(b.size(), 0);
+    long n = 0;
+    for (std::size_t i = 0; i < b.size(); ++i)
+      if (!sc.domain->contains(b.x[i])) gone[i] = 1, ++n;
+    if (n == 0) return;
+    stats.lost += n;
+    remove_bodies(gone);
+  }
+
+  // ---- factories ---------------------------------------------------------------------
+  static Eigen::Quaterniond random_orientation(std::mt19937_64& g) {
+    std::normal_distribution<double> nd(0.0, 1.0);
+    Eigen::Quaterniond q(nd(g), nd(g), nd(g), nd(g));
+    return q.normalized();
+  }
+
+  void run_factories() {
+    const long attempt_every = std::max(1L, static_cast<long>(std::lround(2e-3 / dt)));
+    for (std::size_t f = 0; f < sc.factories.size(); ++f) {
+      const Factory& fd = sc.factories[f];
+      FactoryState& st = factories[f];
+      if (t < fd.start || step_index < st.next_attempt_step) continue;
+      const Shape& shape = sc.shapes[fd.shape];
+      const double body_mass = sc.materials.material(fd.material).density * shape.volume;
+      long want;
+      if (fd.count_mode()) {
+        want = fd.count - st.inserted;
+      } else {
+        const double target = std::min(fd.total_mass, fd.mass_rate * (t - fd.start + attempt_every * dt));
+        want = static_cast<long>(std::floor((target - st.mass) / body_mass + 1e-9));
+        if (st.mass + body_mass > fd.total_mass * (1 + 1e-9)) want = 0;
+      }
+      if (want <= 0) continue;
+      st.next_attempt_step = step_index + attempt_every;
+      const double R = shape.bounding_radius();
+      Eigen::Vector3d lo = fd.region_min + Eigen::Vector3d::Constant(R), hi = fd.region_max - Eigen::Vector3d::Constant(R);
+      for (int d = 0; d < 3; ++d)
+        if (lo[d] > hi[d]) lo[d] = hi[d] = 0.5 * (fd.region_min[d] + fd.region_max[d]);
+      // Elements already near the region.
+      std::vector<std::pair<Eigen::Vector3d, double>> near;
+      double rmax_all = 0.0;
+      for (const auto& s : sc.shapes) rmax_all = std::max(rmax_all, s.max_radius());
+      const Eigen::Vector3d pad = Eigen::Vector3d::Constant(R + rmax_all);
+      const Eigen::AlignedBox3d zone(fd.region_min - pad, fd.region_max + pad);
+      for (std::size_t k = 0; k < e.size(); ++k)
+        if (zone.contains(e.x[k])) near.emplace_back(e.x[k], e.r[k]);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      const long tries = 20 * want + 100;
+      long placed = 0;
+      for (long attempt = 0; attempt < tries && placed < want; ++attempt) {
+        const Eigen::Vector3d c(lo.x() + u(rng) * (hi.x() - lo.x()), lo.y() + u(rng) * (hi.y() - lo.y()),
+                                lo.z() + u(rng) * (hi.z() - lo.z()));
+        const Eigen::Quaterniond q = random_orientation(rng);
+        const Eigen::Matrix3d Rm = q.toRotationMatrix();
+        bool free = true;
+        for (const auto& s : shape.spheres) {
+          const Eigen::Vector3d xs = c + Rm * s.centre;
+          for (const auto& [xn, rn] : near)
+            if ((xs - xn).squaredNorm() < (s.radius + rn) * (s.radius + rn)) {
+              free = false;
+              break;
+            }
+          if (!free) break;
+        }
+        if (!free) continue;
+        Particle p;
+        p.shape = fd.shape;
+        p.material = fd.material;
+        p.position = c;
+        p.velocity = fd.velocity;
+        p.orientation = q;
+        append_body(p);
+        for (const auto& s : shape.spheres) near.emplace_back(c + Rm * s.centre, s.radius);
+        ++placed;
+        ++st.inserted;
+        st.mass += body_mass;
+        ++stats.inserted;
+      }
+    }
+  }
+
+  // ---- the step ----------------------------------------------------------------------
+  void step() {
+    kick(0.5 * dt);
+    drift();
+    t += dt;
+    ++step_index;
+    check_finite();
+    remove_escaped();
+    run_factories();
+    if (needs_rebuild()) rebuild();
+    compute_forces();
+    kick(0.5 * dt);
+    ++stats.steps;
+  }
+};
+
+// ---- Simulation ----------------------------------------------------------------------
+Simulation::Simulation(Scenario scenario) : impl_(std::make_unique<Impl>()) {
+  impl_->sc = std::move(scenario);
+  impl_->setup();
+}
+Simulation::~Simulation() = default;
+
+void Simulation::step() {
+  const auto t0 = std::chrono::steady_clock::now();
+  impl_->step();
+  impl_->stats.wall_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void Simulation::run_until(double t_end, const std::function<void()>& after_step) {
+  while (impl_->t < t_end - 0.5 * impl_->dt) {
+    step();
+    if (after_step) after_step();
+  }
+}
+
+double Simulation::time() const { return impl_->t; }
+double Simulation::dt() const { return impl_->dt; }
+const Scenario& Simulation::scenario() const { return impl_->sc; }
+const BodyState& Simulation::bodies() const { return impl_->b; }
+const ElementState& Simulation::elements() const { return impl_->e; }
+const RunStats& Simulation::stats() const { return impl_->stats; }
+std::size_t Simulation::contact_count() const { return impl_->contacts; }
+Eigen::Vector3d Simulation::wall_displacement(int w) const { return impl_->sc.walls[w].motion.displacement(impl_->t); }
+
+int Simulation::add_particle(const Particle& p) {
+  const int i = impl_->append_body(p);
+  impl_->rebuild();
+  impl_->compute_forces();
+  return i;
+}
+
+double Simulation::kinetic_energy() const {
+  const auto& b = impl_->b;
+  double k = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) k += 0.5 * b.mass[i] * b.v[i].squaredNorm() + 0.5 * b.omega[i].dot(b.L[i]);
+  return k;
+}
+
+Eigen::Vector3d Simulation::angular_momentum() const {
+  const auto& b = impl_->b;
+  Eigen::Vector3d L = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < b.size(); ++i) L += b.L[i] + b.mass[i] * b.x[i].cross(b.v[i]);
+  return L;
+}
+
+// ---- checkpoint ----------------------------------------------------------------------
+namespace {
+
+constexpr char kMagic[8] = {'P', 'B', 'D', 'E', 'M', 'C', 'K', '1'};
+
+template <class T>
+void put(std::ostream& os, const T& v) {
+  os.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+void put_vec(std::ostream& os, const std::vector<T>& v) {
+  put<std::uint64_t>(os, v.size());
+  if (!v.empty()) os.write(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());
+}
+template <class T>
+void get(std::istream& is, T& v) {
+  is.read(reinterpret_cast<char*>(&v), sizeof(T));
+}
+template <class T>
+void get_vec(std::istream& is, std::vector<T>& v) {
+  std::uint64_t n = 0;
+  get(is, n);
+  if (!is || n > (1ull << 34)) throw Error("dem: checkpoint is truncated or corrupt");
+  v.resize(n);
+  if (n) is.read(reinterpret_cast<char*>(v.data()), sizeof(T) * n);
+}
+
+}  // namespace
+
+void Simulation::save_checkpoint(const std::filesystem::path& path) const {
+  const Impl& m = *impl_;
+  write_file_atomic(path, [&](std::ostream& os) {
+    os.write(kMagic, 8);
+    put(os, m.t);
+    put(os, m.step_index);
+    put(os, m.stats);
+    put(os, m.next_id);
+    put(os, m.rebuild_needed);
+    const auto& b = m.b;
+    put_vec(os, b.id); put_vec(os, b.shape); put_vec(os, b.material);
+    put_vec(os, b.x); put_vec(os, b.v); put_vec(os, b.omega); put_vec(os, b.L); put_vec(os, b.q);
+    put_vec(os, b.mass); put_vec(os, b.inertia); put_vec(os, b.force); put_vec(os, b.torque);
+    put_vec(os, m.e.body); put_vec(os, m.e.x); put_vec(os, m.e.r);
+    put_vec(os, m.e_local); put_vec(os, m.body_first);
+    put_vec(os, m.nl.offset); put_vec(os, m.nl.j); put_vec(os, m.nl.history); put_vec(os, m.nl.ref_x);
+    put_vec(os, m.plane_history);
+    put<std::uint64_t>(os, m.mesh_candidates.size());
+    for (std::size_t i = 0; i < m.mesh_candidates.size(); ++i) {
+      put_vec(os, m.mesh_candidates[i]);
+      put_vec(os, m.mesh_memory[i]);
+    }
+    put_vec(os, m.mesh_ref_disp);
+    put_vec(os, m.factories);
+    std::ostringstream rng;
+    rng << m.rng;
+    const std::string r = rng.str();
+    put<std::uint64_t>(os, r.size());
+    os.write(r.data(), r.size());
+    put(os, m.contacts);
+  });
+}
+
+void Simulation::load_checkpoint(const std::filesystem::path& path) {
+  std::ifstream is(path, std::ios::binary);
+  if (!is) throw Error(fmt::format("dem: cannot read checkpoint '{}'", path.string()));
+  char magic[8];
+  is.read(magic, 8);
+  if (!is || std::memcmp(magic, kMagic, 8) != 0)
+    throw Error(fmt::format("dem: '{}' is not a powderbench checkpoint", path.string()));
+  Impl& m = *impl_;
+  get(is, m.t);
+  get(is, m.step_index);
+  get(is, m.stats);
+  get(is, m.next_id);
+  get(is, m.rebuild_needed);
+  auto& b = m.b;
+  get_vec(is, b.id); get_vec(is, b.shape); get_vec(is, b.material);
+  get_vec(is, b.x); get_vec(is, b.v); get_vec(is, b.omega); get_vec(is, b.L); get_vec(is, b.q);
+  get_vec(is, b.mass); get_vec(is, b.inertia); get_vec(is, b.force); get_vec(is, b.torque);
+  get_vec(is, m.e.body); get_vec(is, m.e.x); get_vec(is, m.e.r);
+  get_vec(is, m.e_local); get_vec(is, m.body_first);
+  get_vec(is, m.nl.offset); get_vec(is, m.nl.j); get_vec(is, m.nl.history); get_vec(is, m.nl.ref_x);
+  get_vec(is, m.plane_history);
+  std::uint64_t n = 0;
+  get(is, n);
+  if (!is || n != m.e.size()) throw Error(fmt::format("dem: checkpoint '{}' is corrupt", path.string()));
+  m.mesh_candidates.resize(n);
+  m.mesh_memory.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    get_vec(is, m.mesh_candidates[i]);
+    get_vec(is, m.mesh_memory[i]);
+  }
+  get_vec(is, m.mesh_ref_disp);
+  get_vec(is, m.factories);
+  std::uint64_t len = 0;
+  get(is, len);
+  std::string r(len, '\0');
+  is.read(r.data(), len);
+  std::istringstream rng(r);
+  rng >> m.rng;
+  get(is, m.contacts);
+  if (!is) throw Error(fmt::format("dem: checkpoint '{}' is truncated", path.string()));
+  for (const auto s : b.shape)
+    if (s < 0 || s >= static_cast<int>(m.sc.shapes.size()))
+      throw Error(fmt::format("dem: checkpoint '{}' does not match this scenario", path.string()));
+  m.pending_new_to_old.clear();
+}
+
+}  // namespace pb::dem

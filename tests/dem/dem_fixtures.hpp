@@ -1,0 +1,48 @@
+#pragma once
+// Small scenarios built in code for the DEM tests.
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+
+#include "pb/dem/scenario.hpp"
+#include "pb/dem/simulation.hpp"
+
+namespace pb::dem::test {
+
+/// Glass-like soft material: ρ = 2500, G = 10 MPa, ν = 0.25.
+inline Material soft(const std::string& name = "grain") { return Material{name, 2500.0, 1e7, 0.25}; }
+
+/// One particle material "grain" and one wall material "wall", one pair law for all pairs.
+inline Scenario base_scenario(const Interaction& in, double radius = 0.5e-3) {
+  Scenario s;
+  s.seed = 7;
+  s.gravity = Eigen::Vector3d::Zero();
+  s.rayleigh_fraction = 0.05;
+  s.duration = 1.0;
+  const int g = s.materials.add(soft("grain"));
+  const int w = s.materials.add(Material{"wall", 2500.0, 1e7, 0.25});
+  s.materials.set_interaction(g, g, in);
+  s.materials.set_interaction(g, w, in);
+  s.shapes.push_back(sphere_shape("ball", radius));
+  return s;
+}
+
+inline Wall plane_wall(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, int material = 1) {
+  Wall w;
+  w.kind = Wall::Kind::plane;
+  w.point = point;
+  w.normal = normal.normalized();
+  w.material = material;
+  return w;
+}
+
+inline Particle ball(const Eigen::Vector3d& x, const Eigen::Vector3d& v = Eigen::Vector3d::Zero(), int shape = 0) {
+  Particle p;
+  p.shape = shape;
+  p.material = 0;
+  p.position = x;
+  p.velocity = v;
+  return p;
+}
+
+}  // namespace pb::dem::test

@@ -1,0 +1,123 @@
+// Engine invariants: determinism, checkpoint/resume bit for bit, factories, domain removal.
+#include <gtest/gtest.h>
+
+#include "dem_fixtures.hpp"
+#include "pb/core/error.hpp"
+#include "support/temp_dir.hpp"
+
+namespace {
+using namespace pb::dem;
+using namespace pb::dem::test;
+
+Scenario pour() {
+  Interaction in;
+  in.restitution = 0.3;
+  in.friction = 0.5;
+  in.rolling_friction = 0.05;
+  Scenario s = base_scenario(in, 0.5e-3);
+  s.gravity = {0, 0, -9.81};
+  s.rayleigh_fraction = 0.2;
+  s.shapes.push_back(clump_shape("pair", {{Eigen::Vector3d(-0.25e-3, 0, 0), 0.4e-3}, {Eigen::Vector3d(0.25e-3, 0, 0), 0.4e-3}}));
+  Wall box;
+  box.kind = Wall::Kind::box;
+  box.min = {-4e-3, -4e-3, 0};
+  box.max = {4e-3, 4e-3, 40e-3};
+  box.material = 1;
+  s.walls.push_back(box);
+  for (int shape : {0, 1}) {
+    Factory f;
+    f.shape = shape;
+    f.count = 60;
+    f.region_min = {-3.5e-3, -3.5e-3, 5e-3};
+    f.region_max = {3.5e-3, 3.5e-3, 20e-3};
+    f.velocity = {0, 0, -0.2};
+    s.factories.push_back(f);
+  }
+  return s;
+}
+
+void expect_identical(const Simulation& a, const Simulation& b) {
+  ASSERT_EQ(a.bodies().size(), b.bodies().size());
+  for (std::size_t i = 0; i < a.bodies().size(); ++i) {
+    ASSERT_EQ(a.bodies().x[i], b.bodies().x[i]) << "body " << i;
+    ASSERT_EQ(a.bodies().v[i], b.bodies().v[i]) << "body " << i;
+    ASSERT_EQ(a.bodies().q[i].coeffs(), b.bodies().q[i].coeffs()) << "body " << i;
+  }
+  EXPECT_EQ(a.time(), b.time());
+}
+
+TEST(Engine, SameSeedSameResult) {
+  Simulation a(pour()), b(pour());
+  for (int i = 0; i < 3000; ++i) {
+    a.step();
+    b.step();
+  }
+  EXPECT_EQ(a.stats().inserted, 120);
+  expect_identical(a, b);
+}
+
+TEST(Engine, ResumeFromCheckpointEqualsTheUninterruptedRun) {
+  pb::test::TempDir dir;
+  Simulation whole(pour());
+  for (int i = 0; i < 4000; ++i) whole.step();
+  Simulation first(pour());
+  for (int i = 0; i < 2000; ++i) first.step();
+  first.save_checkpoint(dir / "ck.bin");
+  Simulation second(pour());
+  second.load_checkpoint(dir / "ck.bin");
+  for (int i = 0; i < 2000; ++i) second.step();
+  expect_identical(whole, second);
+  EXPECT_EQ(whole.stats().steps, second.stats().steps);
+}
+
+TEST(Engine, CorruptCheckpointIsAClearError) {
+  pb::test::TempDir dir;
+  pb::test::write_text(dir / "bad.bin", "not a checkpoint");
+  Simulation s(pour());
+  EXPECT_THROW(s.load_checkpoint(dir / "bad.bin"), pb::Error);
+}
+
+TEST(Engine, MassRateFactoryInsertsAtTheRequestedRate) {
+  Scenario s = pour();
+  s.factories.resize(1);
+  s.factories[0].count = 0;
+  const double body_mass = 2500 * s.shapes[0].volume;
+  s.factories[0].mass_rate = 100 * body_mass;  // 100 spheres per second
+  s.factories[0].total_mass = 30 * body_mass;
+  Simulation sim(std::move(s));
+  sim.run_until(0.2);
+  EXPECT_NEAR(static_cast<double>(sim.stats().inserted), 20.0, 1.0);
+  sim.run_until(0.5);
+  EXPECT_EQ(sim.stats().inserted, 30);
+}
+
+TEST(Engine, BodiesLeavingTheDomainAreCounted) {
+  Interaction in;
+  Scenario s = base_scenario(in);
+  s.gravity = {0, 0, -9.81};
+  s.domain = Eigen::AlignedBox3d(Eigen::Vector3d(-1, -1, -0.01), Eigen::Vector3d(1, 1, 1));
+  s.particles.push_back(ball({0, 0, 0}));
+  s.particles.push_back(ball({0.1, 0, 0}));
+  Simulation sim(std::move(s));
+  sim.run_until(0.1);
+  EXPECT_EQ(sim.stats().lost, 2);
+  EXPECT_EQ(sim.bodies().size(), 0u);
+}
+
+TEST(Engine, BlowUpIsReportedWithItsLikelyCause) {
+  Interaction in;
+  Scenario s = base_scenario(in);
+  s.rayleigh_fraction = 1.0;
+  s.time_step = 2e-4;  // far too large for this stiffness
+  s.particles.push_back(ball({0, 0, 0}, {0, 0, -5}));
+  s.walls.push_back(plane_wall({0, 0, -0.6e-3}, {0, 0, 1}));
+  Simulation sim(std::move(s));
+  try {
+    sim.run_until(0.01);
+    FAIL() << "expected a blow-up error";
+  } catch (const pb::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("time step"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace

@@ -1,0 +1,108 @@
+// Scenario files: the documented keys load; bad input names the file and key.
+#include <gtest/gtest.h>
+
+#include "pb/core/error.hpp"
+#include "pb/dem/scenario.hpp"
+#include "support/temp_dir.hpp"
+
+namespace {
+using namespace pb::dem;
+
+const char* kGood = R"(seed: 3
+gravity: [0, 0, -9.81]
+time_step: {rayleigh_fraction: 0.2}
+duration: 0.01
+materials:
+  glass: {density: 2500, shear_modulus: 1.0e7, poisson: 0.25}
+  perspex: {density: 1190, shear_modulus: 1.0e8, poisson: 0.3}
+interactions:
+  - {pair: [glass, glass], restitution: 0.3, friction: 0.5, rolling_friction: 0.05}
+  - {pair: [glass, perspex], restitution: 0.5, friction: 0.3}
+shapes:
+  bead: {sphere: 0.5e-3}
+  duo: {spheres: [[-0.2e-3, 0, 0, 0.4e-3], [0.2e-3, 0, 0, 0.4e-3]]}
+particles:
+  - {shape: bead, material: glass, position: [0, 0, 0.002], velocity: [0, 0, -0.1]}
+factories:
+  - {shape: duo, material: glass, count: 5, region: {box: {min: [-0.004, -0.004, 0.005], max: [0.004, 0.004, 0.01]}}}
+walls:
+  - {box: {min: [-0.005, -0.005, 0], max: [0.005, 0.005, 0.02]}, material: perspex}
+  - {plane: {point: [0, 0, 0], normal: [0, 0, 1]}, material: perspex,
+     motion: {type: vibrate, amplitude: 0.001, frequency: 8, axis: [0, 0, 1]}}
+output: {every: 0.005, vtk: true, csv: true, checkpoint_every: 0.005}
+)";
+
+Scenario load_text(const pb::test::TempDir& dir, const std::string& text) {
+  pb::test::write_text(dir / "s.yaml", text);
+  return load_scenario(dir / "s.yaml");
+}
+
+void expect_error(const pb::test::TempDir& dir, const std::string& text, const std::string& needle) {
+  try {
+    load_text(dir, text);
+    FAIL() << "expected an error containing " << needle;
+  } catch (const pb::Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(needle), std::string::npos) << msg;
+    EXPECT_NE(msg.find("s.yaml"), std::string::npos) << msg;
+  }
+}
+
+std::string replace(std::string s, const std::string& a, const std::string& b) {
+  const auto p = s.find(a);
+  EXPECT_NE(p, std::string::npos) << a;
+  return s.replace(p, a.size(), b);
+}
+
+TEST(ScenarioFile, TheDocumentedKeysLoad) {
+  pb::test::TempDir dir;
+  const Scenario s = load_text(dir, kGood);
+  EXPECT_EQ(s.seed, 3u);
+  EXPECT_EQ(s.materials.size(), 2u);
+  EXPECT_EQ(s.shapes.size(), 2u);
+  EXPECT_LT(s.shapes[1].volume, 2 * 4.0 / 3.0 * 3.14159265 * std::pow(0.4e-3, 3));  // union, not the sum
+  EXPECT_EQ(s.particles.size(), 1u);
+  EXPECT_EQ(s.factories[0].count, 5);
+  EXPECT_EQ(s.walls[1].motion.kind, Motion::Kind::vibrate);
+  EXPECT_GT(resolve_time_step(s), 0.0);
+  // Rayleigh step of the smallest element sphere (0.4 mm), thesis eq. 3.3.
+  EXPECT_NEAR(resolve_time_step(s), 0.2 * rayleigh_time(0.4e-3, s.materials.material(0)), 1e-15);
+}
+
+TEST(ScenarioFile, JsonLoadsToo) {
+  pb::test::TempDir dir;
+  pb::test::write_text(dir / "s.json", R"({"time_step": 1e-6, "duration": 0.001,
+    "materials": {"m": {"density": 1000, "shear_modulus": 1e7, "poisson": 0.25}},
+    "interactions": [{"pair": ["m", "m"], "restitution": 0.5, "friction": 0.5}],
+    "shapes": {"s": {"sphere": 0.001}},
+    "particles": [{"shape": "s", "material": "m", "position": [0, 0, 0]}]})");
+  EXPECT_EQ(load_scenario(dir / "s.json").particles.size(), 1u);
+}
+
+TEST(ScenarioFile, BadInputNamesFileAndKey) {
+  pb::test::TempDir dir;
+  expect_error(dir, replace(kGood, "seed: 3", "seed: 3\ncolour: red"), "colour: unknown key");
+  expect_error(dir, replace(kGood, "duration: 0.01", "duration: soon"), "duration: must be a number");
+  expect_error(dir, replace(kGood, "duration: 0.01", "duration: .nan"), "duration: must be finite");
+  expect_error(dir, replace(kGood, "  - {pair: [glass, perspex], restitution: 0.5, friction: 0.3}\n", ""),
+               "[glass, perspex]");
+  expect_error(dir, replace(kGood, "material: perspex}", "material: steel}"), "unknown material 'steel'");
+  expect_error(dir, replace(kGood, "restitution: 0.3", "restitution: 1.5"), "restitution must be in (0, 1]");
+  expect_error(dir, replace(kGood, "shape: bead", "shape: cube"), "unknown shape 'cube'");
+  expect_error(dir, replace(kGood, "position: [0, 0, 0.002]", "position: [0, 0]"), "particles[0].position");
+  expect_error(dir, replace(kGood, "{sphere: 0.5e-3}", "{sphere: -1}"), "radius must be > 0");
+  expect_error(dir, replace(kGood, "poisson: 0.25}", "poisson: 0.7}"), "poisson must be in");
+  expect_error(dir, replace(kGood, "type: vibrate", "type: wobble"), "'wobble' is not a motion");
+  expect_error(dir, "duration: [1, 2\n", "line");
+  expect_error(dir, replace(kGood, "{shape: duo, material: glass, count: 5,", "{shape: duo, material: glass, count: 5, mass_rate: 1,"),
+               "not both");
+  pb::test::write_text(dir / "m.yaml", replace(kGood, "walls:\n", "walls:\n  - {mesh: nothere.stl, units: mm, material: perspex}\n"));
+  try {
+    load_scenario(dir / "m.yaml");
+    FAIL();
+  } catch (const pb::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("nothere.stl"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
