@@ -11,9 +11,93 @@
 #include "pb/shapegen/synthetic_grains.hpp"
 
 #include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include <fstream>
+#include <random>
+
+#include "pb/dem/simulation.hpp"
 
 namespace pb::app {
 namespace {
+
+/// Resident memory of this process [bytes] (Linux /proc/self/statm).
+double resident_bytes() {
+  std::ifstream in("/proc/self/statm");
+  double pages = 0, resident = 0;
+  in >> pages >> resident;
+  return resident * 4096.0;
+}
+
+/// The pour benchmark of data/bench/pour_10k.yaml, built in code: d = 1 mm spheres (or
+/// 5-sphere clumps of the same element size), ρ = 1000, E = 25 MPa, ν = 0.25, e = 0.3,
+/// μ = 0.5, μr = 0.05, a 30×16×60 mm box, dt = 20 % T_R; bodies start on a jittered
+/// lattice near the floor so the bed settles quickly.
+dem::Scenario pour_scenario(long bodies, bool clumps) {
+  using namespace pb::dem;
+  Scenario s;
+  s.seed = 1;
+  s.rayleigh_fraction = 0.2;
+  s.duration = 1e9;
+  const int m = s.materials.add(Material{"glass", 1000.0, 25e6 / 2.5, 0.25});
+  Interaction in;
+  in.restitution = 0.3;
+  in.friction = 0.5;
+  in.rolling_friction = 0.05;
+  s.materials.set_interaction(m, m, in);
+  const double r = 0.5e-3;
+  if (clumps) {
+    const double o = 0.6 * r;  // TAED-like 5-sphere clump: a centre and four satellites
+    s.shapes.push_back(clump_shape("clump5", {{Eigen::Vector3d(0, 0, 0), r}, {Eigen::Vector3d(o, 0, 0), 0.8 * r},
+                                              {Eigen::Vector3d(-o, 0, 0), 0.8 * r}, {Eigen::Vector3d(0, o, 0), 0.8 * r},
+                                              {Eigen::Vector3d(0, 0, o), 0.8 * r}}));
+  } else {
+    s.shapes.push_back(sphere_shape("bead", r));
+  }
+  Wall box;
+  box.kind = Wall::Kind::box;
+  box.min = {0, 0, 0};
+  box.max = {30e-3, 16e-3, 60e-3};
+  box.material = m;
+  s.walls.push_back(box);
+  const double pitch = 2.05 * s.shapes[0].bounding_radius();
+  const int nx = static_cast<int>((30e-3 - pitch) / pitch), ny = static_cast<int>((16e-3 - pitch) / pitch);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> jitter(-0.02 * pitch, 0.02 * pitch);
+  for (long k = 0; k < bodies; ++k) {
+    const long layer = k / (nx * ny), in_layer = k % (nx * ny);
+    Particle p;
+    p.shape = 0;
+    p.material = m;
+    p.position = {pitch * (1 + in_layer % nx) + jitter(rng), pitch * (1 + in_layer / nx) + jitter(rng),
+                  pitch * (0.6 + layer) + jitter(rng)};
+    s.particles.push_back(p);
+  }
+  return s;
+}
+
+int bench_pour(long bodies, bool clumps, double settle, long steps, const std::vector<int>& threads) {
+  fmt::print("pour: {} {}, settle {:.3g} s, then {} timed steps\n", bodies, clumps ? "5-sphere clumps" : "spheres (d = 1 mm)",
+             settle, steps);
+  fmt::print("{:>8} {:>10} {:>10} {:>14} {:>14} {:>12}\n", "threads", "spheres", "contacts", "steps/s",
+             "sphere-steps/s", "B/sphere");
+  double base = 0.0;
+  for (int th : threads) {
+    omp_set_num_threads(th);
+    const double rss0 = resident_bytes();
+    dem::Simulation sim(pour_scenario(bodies, clumps));
+    sim.run_until(settle);
+    const double bytes = (resident_bytes() - rss0) / sim.elements().size();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long k = 0; k < steps; ++k) sim.step();
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double rate = steps * static_cast<double>(sim.elements().size()) / sec;
+    if (base == 0.0) base = rate / th;
+    fmt::print("{:>8} {:>10} {:>10} {:>14.0f} {:>14.3g} {:>12.0f}   ({:.2f}x per-thread-1 rate)\n", th, sim.elements().size(),
+               sim.contact_count(), steps / sec, rate, bytes, rate / base);
+  }
+  return 0;
+}
 
 int bench_shape(int triangles, const std::vector<int>& ns, const std::string& json_out) {
   using namespace pb::shapegen;
@@ -57,6 +141,27 @@ void add_bench_command(CLI::App& app, Action& action) {
   shape->add_option("--spheres", a->spheres, "Sphere counts, comma separated")->delimiter(',')->capture_default_str();
   shape->add_option("--json", a->json, "Write the rows as JSON");
   shape->callback([&action, a] { action = [a] { return bench_shape(a->triangles, a->spheres, a->json); }; });
+
+  struct PourArgs {
+    long spheres = 10000;
+    long clumps = 0;
+    double settle = 0.05;
+    long steps = 2000;
+    std::vector<int> threads{1, 2};
+  };
+  auto p = std::make_shared<PourArgs>();
+  auto* pour = bench->add_subcommand("pour", "DEM throughput (sphere-steps/s) on a settled bed in a 30x16x60 mm box");
+  pour->add_option("--spheres", p->spheres, "Number of d = 1 mm spheres")->capture_default_str();
+  pour->add_option("--clumps", p->clumps, "Use this many 5-sphere clumps instead of spheres")->capture_default_str();
+  pour->add_option("--settle", p->settle, "Simulated settling time before timing [s]")->capture_default_str();
+  pour->add_option("--steps", p->steps, "Timed steps")->capture_default_str();
+  pour->add_option("--threads", p->threads, "Thread counts to time, comma separated")->delimiter(',')->capture_default_str();
+  pour->callback([&action, p] {
+    action = [p] {
+      return p->clumps > 0 ? bench_pour(p->clumps, true, p->settle, p->steps, p->threads)
+                           : bench_pour(p->spheres, false, p->settle, p->steps, p->threads);
+    };
+  });
 }
 
 }  // namespace pb::app

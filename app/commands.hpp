@@ -11,5 +11,6 @@ using Action = std::function<int()>;
 void add_shape_command(CLI::App& app, Action& action);
 void add_grain_command(CLI::App& app, Action& action);
 void add_bench_command(CLI::App& app, Action& action);
+void add_dem_command(CLI::App& app, Action& action);
 
 }  // namespace pb::app

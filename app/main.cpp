@@ -10,8 +10,8 @@
 int main(int argc, char** argv) {
   CLI::App app{
       "powderbench — segregation workbench for formulated powders (DEM).\n"
-      "Subcommands: shape (STL -> sphere clump), grain (synthetic test grains), bench.\n"
-      "Further subcommands (dem, heap, render, image, calibrate) are tracked in the issues."};
+      "Subcommands: shape (STL -> sphere clump), grain (synthetic test grains), dem run (DEM engine),\n"
+      "bench (shape, pour). Further subcommands (heap, render, image, calibrate) are tracked in the issues."};
   app.set_version_flag("--version", PB_VERSION);
   app.require_subcommand(1);
   bool verbose = false, quiet = false;
@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   pb::app::Action action;
   pb::app::add_shape_command(app, action);
   pb::app::add_grain_command(app, action);
+  pb::app::add_dem_command(app, action);
   pb::app::add_bench_command(app, action);
   try {
     app.parse(argc, argv);

@@ -84,6 +84,7 @@ struct Simulation::Impl {
 
   std::vector<FactoryState> factories;
   std::mt19937_64 rng;
+  std::vector<char> shape_is_sphere;  // one element at the centroid: isotropic inertia, no lever arms
 
   std::vector<std::vector<Eigen::Vector3d>> tf, tt;  // per-thread force/torque buffers
   std::size_t contacts = 0;
@@ -119,6 +120,9 @@ struct Simulation::Impl {
       }
     }
     mesh_ref_disp.assign(meshes.size(), Eigen::Vector3d::Zero());
+    for (const auto& sh : sc.shapes)
+      shape_is_sphere.push_back(sh.spheres.size() == 1 && sh.spheres[0].centre.norm() == 0.0 &&
+                                sh.inertia.minCoeff() == sh.inertia.maxCoeff());
     factories.resize(sc.factories.size());
     for (const auto& p : sc.particles) append_body(p);
     pending_new_to_old.clear();
@@ -259,8 +263,7 @@ struct Simulation::Impl {
 #pragma omp parallel for schedule(static) if (b.size() > kParallelMin)
     for (int i = 0; i < static_cast<int>(b.size()); ++i) {
       v_eval[i] = b.v[i] + b.force[i] * (0.5 * dt / b.mass[i]);
-      const Eigen::Matrix3d R = b.q[i].toRotationMatrix();
-      w_eval[i] = R * (R.transpose() * (b.L[i] + 0.5 * dt * b.torque[i])).cwiseQuotient(b.inertia[i]);
+      w_eval[i] = omega_of(i, b.q[i], b.L[i] + 0.5 * dt * b.torque[i]);
     }
   }
 
@@ -291,8 +294,17 @@ struct Simulation::Impl {
     }
   }
 
+  std::vector<Eigen::Vector3d> plane_origin, plane_velocity;  // this step's wall positions
+
   void compute_forces() {
     predict_velocities();
+    plane_origin.resize(planes.size());
+    plane_velocity.resize(planes.size());
+    for (std::size_t p = 0; p < planes.size(); ++p) {
+      const Motion& mo = sc.walls[planes[p].wall].motion;
+      plane_origin[p] = planes[p].point + mo.displacement(t);
+      plane_velocity[p] = mo.velocity_at(t);
+    }
     const int threads = e.size() > kParallelMin ? omp_get_max_threads() : 1;
     tf.resize(threads);
     tt.resize(threads);
@@ -316,13 +328,15 @@ struct Simulation::Impl {
           const int bj = e.body[j];
           const PairLaw& law = sc.materials.law(mi, b.material[bj]);
           const Eigen::Vector3d d = e.x[i] - e.x[j];
-          const double dist = d.norm();
-          const double delta = e.r[i] + e.r[j] - dist;
+          const double reach_ij = e.r[i] + e.r[j];
+          const double d2 = d.squaredNorm();
           ContactHistory& h = nl.history[k];
-          if (delta <= 0.0 && !h.bonded) {
+          if (d2 >= reach_ij * reach_ij && !h.bonded) {  // most listed pairs: apart, no sqrt
             h.xi.setZero();
             continue;
           }
+          const double dist = std::sqrt(d2);
+          const double delta = reach_ij - dist;
           ContactKinematics kin;
           kin.n = d / dist;
           kin.delta = delta;
@@ -341,7 +355,7 @@ struct Simulation::Impl {
           const auto& pw = planes[p];
           const Wall& wall = sc.walls[pw.wall];
           const PairLaw& law = sc.materials.law(mi, wall.material);
-          const Eigen::Vector3d rel = e.x[i] - pw.point - wall.motion.displacement(t);
+          const Eigen::Vector3d rel = e.x[i] - plane_origin[p];
           Eigen::Vector3d normal = pw.normal;
           double dist = rel.dot(pw.normal);
           if (pw.radius > 0.0) {  // inside a cylinder: distance to the mantle, normal inwards
@@ -358,7 +372,7 @@ struct Simulation::Impl {
           }
           ContactKinematics kin{normal, delta, e.r[i], b.mass[bi], Eigen::Vector3d::Zero()};
           const Eigen::Vector3d xc = e.x[i] - (e.r[i] - 0.5 * delta) * kin.n;
-          kin.v_rel = point_velocity(bi, xc) - wall.motion.velocity_at(t);
+          kin.v_rel = point_velocity(bi, xc) - plane_velocity[p];
           const ContactResult c = evaluate_contact(law, kin, dt, h);
           if (!c.active) continue;
           ++n_contacts;
@@ -410,13 +424,16 @@ struct Simulation::Impl {
     contacts = n_contacts;
     // Fixed-order reduction over threads, plus gravity.
     for (std::size_t i = 0; i < nb; ++i) {
-      Eigen::Vector3d F = b.mass[i] * sc.gravity, T = Eigen::Vector3d::Zero();
-      for (int k = 0; k < threads; ++k) {
-        F += tf[k][i];
-        T += tt[k][i];
+      b.force[i] = b.mass[i] * sc.gravity + tf[0][i];
+      b.torque[i] = tt[0][i];
+    }
+    for (int k = 1; k < threads; ++k) {
+      const Eigen::Vector3d* f = tf[k].data();
+      const Eigen::Vector3d* q = tt[k].data();
+      for (std::size_t i = 0; i < nb; ++i) {
+        b.force[i] += f[i];
+        b.torque[i] += q[i];
       }
-      b.force[i] = F;
-      b.torque[i] = T;
     }
     if (worst > sc.max_overlap)
       throw Error(fmt::format("dem: blow-up at t = {:.6g} s: an overlap reached {:.0f} % of a sphere radius "
@@ -427,10 +444,12 @@ struct Simulation::Impl {
 
   // ---- integration -------------------------------------------------------------------
   /// World angular velocity from angular momentum: ω = R I⁻¹ Rᵀ L.
-  Eigen::Vector3d omega_of(int i, const Eigen::Quaterniond& q) const {
+  Eigen::Vector3d omega_of(int i, const Eigen::Quaterniond& q, const Eigen::Vector3d& L) const {
+    if (shape_is_sphere[b.shape[i]]) return L / b.inertia[i].x();
     const Eigen::Matrix3d R = q.toRotationMatrix();
-    return R * (R.transpose() * b.L[i]).cwiseQuotient(b.inertia[i]);
+    return R * (R.transpose() * L).cwiseQuotient(b.inertia[i]);
   }
+  Eigen::Vector3d omega_of(int i, const Eigen::Quaterniond& q) const { return omega_of(i, q, b.L[i]); }
 
   void kick(double h) {
 #pragma omp parallel for schedule(static) if (b.size() > kParallelMin)
@@ -445,6 +464,15 @@ struct Simulation::Impl {
 #pragma omp parallel for schedule(static) if (b.size() > kParallelMin)
     for (int i = 0; i < static_cast<int>(b.size()); ++i) {
       b.x[i] += b.v[i] * dt;
+      if (shape_is_sphere[b.shape[i]]) {
+        // ω is constant over the step for isotropic inertia; q̇ = ½ (0, ω) q to first order
+        // (a sphere's orientation only labels it, and this needs no trigonometry).
+        const Eigen::Quaterniond w(0.0, 0.5 * dt * b.omega[i].x(), 0.5 * dt * b.omega[i].y(), 0.5 * dt * b.omega[i].z());
+        b.q[i].coeffs() += (w * b.q[i]).coeffs();
+        b.q[i].normalize();
+        e.x[body_first[i]] = b.x[i];
+        continue;
+      }
       // Midpoint rule: orientation at t + dt/2 gives ω for the full rotation.
       const Eigen::Quaterniond q_half = (rotation_quaternion(b.omega[i] * (0.5 * dt)) * b.q[i]).normalized();
       const Eigen::Vector3d w_half = omega_of(i, q_half);

@@ -1,0 +1,47 @@
+#include <fmt/format.h>
+
+#include "pb/core/atomic_file.hpp"
+#include "pb/dem/run.hpp"
+
+namespace pb::dem {
+
+void write_particles_csv(const std::filesystem::path& path, const Simulation& sim) {
+  const auto& b = sim.bodies();
+  const auto& sc = sim.scenario();
+  write_file_atomic(path, [&](std::ostream& os) {
+    os << "id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass\n";
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      const auto& q = b.q[i];
+      os << fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}\n",
+                        b.id[i], sc.shapes[b.shape[i]].name, sc.materials.material(b.material[i]).name, b.x[i].x(),
+                        b.x[i].y(), b.x[i].z(), q.w(), q.x(), q.y(), q.z(), b.v[i].x(), b.v[i].y(), b.v[i].z(),
+                        b.omega[i].x(), b.omega[i].y(), b.omega[i].z(), b.mass[i]);
+    }
+  });
+}
+
+void write_spheres_csv(const std::filesystem::path& path, const Simulation& sim) {
+  const auto& b = sim.bodies();
+  const auto& e = sim.elements();
+  const auto& sc = sim.scenario();
+  write_file_atomic(path, [&](std::ostream& os) {
+    os << "particle,material,x,y,z,r\n";
+    for (std::size_t k = 0; k < e.size(); ++k) {
+      const int i = e.body[k];
+      os << fmt::format("{},{},{:.9g},{:.9g},{:.9g},{:.9g}\n", b.id[i], sc.materials.material(b.material[i]).name,
+                        e.x[k].x(), e.x[k].y(), e.x[k].z(), e.r[k]);
+    }
+  });
+}
+
+void write_pvd(const std::filesystem::path& path, const std::vector<std::pair<double, std::string>>& entries) {
+  write_file_atomic(path, [&](std::ostream& os) {
+    os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+          "  <Collection>\n";
+    for (const auto& [t, file] : entries)
+      os << fmt::format("    <DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, file);
+    os << "  </Collection>\n</VTKFile>\n";
+  });
+}
+
+}  // namespace pb::dem

@@ -1,0 +1,163 @@
+#include "pb/dem/run.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <regex>
+
+#include "pb/core/atomic_file.hpp"
+#include "pb/core/error.hpp"
+#include "pb/core/log.hpp"
+
+namespace pb::dem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string snapshot_name(const char* stem, long index, const char* ext) {
+  return fmt::format("{}_{:06d}.{}", stem, index, ext);
+}
+
+/// Existing snapshot indices (after a resume), so the PVD lists every frame.
+std::vector<long> existing_snapshots(const std::filesystem::path& dir) {
+  std::vector<long> out;
+  static const std::regex re(R"(spheres_(\d{6})\.vtp)");
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    std::smatch m;
+    const std::string name = entry.path().filename().string();
+    if (std::regex_match(name, m, re)) out.push_back(std::stol(m[1]));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+struct Writer {
+  const Simulation& sim;
+  const std::filesystem::path dir;
+  std::vector<std::pair<double, std::string>> pvd;
+
+  void snapshot(long index) {
+    const auto& o = sim.scenario().output;
+    if (o.csv) {
+      write_particles_csv(dir / snapshot_name("particles", index, "csv"), sim);
+      write_spheres_csv(dir / snapshot_name("spheres", index, "csv"), sim);
+    }
+    if (o.vtk) {
+      const auto name = snapshot_name("spheres", index, "vtp");
+      write_spheres_vtp(dir / name, sim);
+      pvd.emplace_back(sim.time(), name);
+      write_pvd(dir / "spheres.pvd", pvd);
+    }
+  }
+};
+
+void write_summary(const std::filesystem::path& dir, const Simulation& sim) {
+  const auto& st = sim.stats();
+  const double sphere_steps = static_cast<double>(sim.elements().size()) * st.steps;
+  nlohmann::json j = {{"time", sim.time()},
+                      {"steps", st.steps},
+                      {"dt", sim.dt()},
+                      {"wall_seconds", st.wall_seconds},
+                      {"sphere_steps_per_s", st.wall_seconds > 0 ? sphere_steps / st.wall_seconds : 0.0},
+                      {"particles", sim.bodies().size()},
+                      {"spheres", sim.elements().size()},
+                      {"inserted", st.inserted},
+                      {"lost", st.lost},
+                      {"contacts", sim.contact_count()},
+                      {"neighbour_builds", st.neighbour_builds},
+                      {"threads", omp_get_max_threads()},
+                      {"kinetic_energy", sim.kinetic_energy()}};
+  write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
+}
+
+RunStats execute(Simulation& sim, const RunOptions& opt) {
+  const auto& sc = sim.scenario();
+  const auto& dir = opt.out_dir;
+  Writer w{sim, dir, {}};
+  const double every = sc.output.every;
+  for (long k : existing_snapshots(dir)) w.pvd.emplace_back(every > 0 ? k * every : sc.duration, snapshot_name("spheres", k, "vtp"));
+  auto index_of = [&](double t) { return every > 0 ? static_cast<long>(std::floor(t / every + 1e-9)) : 0L; };
+  long next_snapshot = every > 0 ? index_of(sim.time()) + 1 : -1;
+  if (!opt.resume && every > 0) {
+    w.snapshot(0);
+    next_snapshot = 1;
+  }
+  const double ck_every = sc.output.checkpoint_every;
+  long next_ck = ck_every > 0 ? static_cast<long>(std::floor(sim.time() / ck_every + 1e-9)) + 1 : -1;
+  const auto start = Clock::now();
+  auto last_progress = start;
+  const long steps0 = sim.stats().steps;
+  const double t0 = sim.time();
+  sim.run_until(sc.duration, [&] {
+    const double t = sim.time();
+    if (next_snapshot > 0 && t >= next_snapshot * every - 0.5 * sim.dt()) w.snapshot(next_snapshot++);
+    if (next_ck > 0 && t >= next_ck * ck_every - 0.5 * sim.dt()) {
+      sim.save_checkpoint(dir / "checkpoint.bin");
+      ++next_ck;
+    }
+    if (opt.progress && (sim.stats().steps & 63) == 0) {
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - last_progress).count() >= sc.output.progress_every) {
+        last_progress = now;
+        const double wall = std::chrono::duration<double>(now - start).count();
+        const double rate = (sim.stats().steps - steps0) / wall;
+        const double eta = (t > t0) ? wall * (sc.duration - t) / (t - t0) : 0.0;
+        log::info("dem: t = {:.4g}/{:.4g} s ({:.0f} %), {:.0f} steps/s, {:.3g} sphere-steps/s, {} particles, ETA {:.0f} s",
+                  t, sc.duration, 100 * t / sc.duration, rate, rate * sim.elements().size(), sim.bodies().size(), eta);
+      }
+    }
+  });
+  if (sc.output.csv) {
+    write_particles_csv(dir / "particles_final.csv", sim);
+    write_spheres_csv(dir / "spheres_final.csv", sim);
+  }
+  if (sc.output.vtk) write_spheres_vtp(dir / "spheres_final.vtp", sim);
+  sim.save_checkpoint(dir / "checkpoint.bin");
+  write_summary(dir, sim);
+  return sim.stats();
+}
+
+void prepare_dir(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(fmt::format("dem: cannot create output folder '{}': {}", dir.string(), ec.message()));
+}
+
+}  // namespace
+
+RunStats run_scenario(Scenario scenario, const RunOptions& options) {
+  prepare_dir(options.out_dir);
+  Simulation sim(std::move(scenario));
+  if (options.resume) sim.load_checkpoint(options.out_dir / "checkpoint.bin");
+  return execute(sim, options);
+}
+
+RunStats run_scenario_file(const std::filesystem::path& scenario_file, const RunOptions& options) {
+  std::filesystem::path source = scenario_file;
+  if (options.resume) {
+    const auto run_json = options.out_dir / "run.json";
+    std::ifstream in(run_json);
+    if (!in) throw Error(fmt::format("dem: --resume: '{}' has no run.json (not a powderbench run folder)", options.out_dir.string()));
+    const auto j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_discarded() || !j.contains("scenario"))
+      throw Error(fmt::format("dem: --resume: '{}' is corrupt", run_json.string()));
+    source = j["scenario"].get<std::string>();
+    if (!std::filesystem::exists(options.out_dir / "checkpoint.bin"))
+      throw Error(fmt::format("dem: --resume: no checkpoint.bin in '{}'", options.out_dir.string()));
+  }
+  Scenario sc = load_scenario(source);  // validates before anything is written
+  prepare_dir(options.out_dir);
+  if (!options.resume) {
+    write_file_atomic(options.out_dir / "run.json",
+                      nlohmann::json{{"scenario", std::filesystem::absolute(source).string()}}.dump(2) + "\n");
+    std::ifstream in(source, std::ios::binary);
+    write_file_atomic(options.out_dir / "scenario.yaml", std::string(std::istreambuf_iterator<char>(in), {}));
+  }
+  return run_scenario(std::move(sc), options);
+}
+
+}  // namespace pb::dem

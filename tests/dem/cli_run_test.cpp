@@ -1,0 +1,89 @@
+// `powderbench dem run` end to end: outputs, resume equals the uninterrupted run, errors.
+#include <gtest/gtest.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "support/temp_dir.hpp"
+
+namespace {
+using pb::test::read_text;
+using pb::test::run_cli;
+using pb::test::write_text;
+
+std::string scenario(double duration) {
+  return R"(seed: 5
+time_step: {rayleigh_fraction: 0.2}
+duration: )" + std::to_string(duration) + R"(
+materials:
+  g: {density: 1000, shear_modulus: 1.0e7, poisson: 0.25}
+interactions:
+  - {pair: [g, g], restitution: 0.4, friction: 0.5, rolling_friction: 0.02}
+shapes:
+  bead: {sphere: 0.5e-3}
+  duo: {spheres: [[-0.3e-3, 0, 0, 0.45e-3], [0.3e-3, 0, 0, 0.45e-3]]}
+factories:
+  - {shape: bead, material: g, count: 40, region: {box: {min: [-0.004, -0.004, 0.004], max: [0.004, 0.004, 0.012]}}}
+  - {shape: duo, material: g, count: 20, region: {box: {min: [-0.004, -0.004, 0.004], max: [0.004, 0.004, 0.012]}}}
+walls:
+  - {box: {min: [-0.005, -0.005, 0], max: [0.005, 0.005, 0.02]}, material: g}
+output: {every: 0.01, vtk: true, csv: true, checkpoint_every: 0.01}
+)";
+}
+
+TEST(DemCli, RunWritesEveryOutput) {
+  pb::test::TempDir dir;
+  write_text(dir / "s.yaml", scenario(0.02));
+  std::string err;
+  ASSERT_EQ(run_cli("dem run " + (dir / "s.yaml").string() + " -o " + (dir / "out").string(), &err), 0) << err;
+  for (const char* f : {"particles_final.csv", "spheres_final.csv", "spheres_final.vtp", "spheres.pvd", "checkpoint.bin",
+                        "summary.json", "scenario.yaml", "particles_000002.csv", "spheres_000001.vtp"})
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / f)) << f;
+  const auto summary = nlohmann::json::parse(read_text(dir / "out" / "summary.json"));
+  EXPECT_EQ(summary["particles"], 60);
+  EXPECT_EQ(summary["spheres"], 80);
+  EXPECT_GT(double(summary["sphere_steps_per_s"]), 0.0);
+  const std::string csv = read_text(dir / "out" / "particles_final.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 61);
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName((dir / "out" / "spheres_final.vtp").c_str());
+  reader->Update();
+  EXPECT_EQ(reader->GetOutput()->GetNumberOfPoints(), 80);
+  EXPECT_NE(reader->GetOutput()->GetPointData()->GetArray("radius"), nullptr);
+  const std::string pvd = read_text(dir / "out" / "spheres.pvd");
+  int datasets = 0;
+  for (std::size_t p = pvd.find("<DataSet"); p != std::string::npos; p = pvd.find("<DataSet", p + 1)) ++datasets;
+  EXPECT_EQ(datasets, 3);  // t = 0, 0.01, 0.02
+}
+
+TEST(DemCli, ResumedRunEqualsTheUninterruptedOne) {
+  pb::test::TempDir dir;
+  write_text(dir / "whole.yaml", scenario(0.03));
+  ASSERT_EQ(run_cli("dem run " + (dir / "whole.yaml").string() + " -o " + (dir / "whole").string()), 0);
+  write_text(dir / "split.yaml", scenario(0.015));
+  ASSERT_EQ(run_cli("dem run " + (dir / "split.yaml").string() + " -o " + (dir / "split").string()), 0);
+  write_text(dir / "split.yaml", scenario(0.03));  // extend the run, then continue it
+  std::string err;
+  ASSERT_EQ(run_cli("dem run --resume " + (dir / "split").string(), &err), 0) << err;
+  EXPECT_EQ(read_text(dir / "whole" / "particles_final.csv"), read_text(dir / "split" / "particles_final.csv"));
+  EXPECT_EQ(read_text(dir / "whole" / "particles_000003.csv"), read_text(dir / "split" / "particles_000003.csv"));
+}
+
+TEST(DemCli, BadScenarioFailsWithOneLineAndWritesNothing) {
+  pb::test::TempDir dir;
+  write_text(dir / "bad.yaml", scenario(0.01) + "colour: blue\n");
+  std::string err;
+  EXPECT_NE(run_cli("dem run " + (dir / "bad.yaml").string() + " -o " + (dir / "out").string(), &err), 0);
+  EXPECT_NE(err.find("bad.yaml: colour: unknown key"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  EXPECT_NE(run_cli("dem run --resume " + (dir / "nowhere").string(), &err), 0);
+  EXPECT_NE(err.find("run.json"), std::string::npos) << err;
+}
+
+}  // namespace
