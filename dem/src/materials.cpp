@@ -18,6 +18,7 @@ PairLaw make_pair_law(const Material& a, const Material& b, const Interaction& i
   p.mu = in.friction;
   p.mu_r = in.rolling_friction;
   p.gamma = in.surface_energy;
+  p.root_st_over_sn = std::sqrt(4.0 * p.G_star / p.E_star);
   return p;
 }
 

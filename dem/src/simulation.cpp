@@ -271,26 +271,31 @@ struct Simulation::Impl {
     return v_eval[body] + w_eval[body].cross(p - b.x[body]);
   }
 
+  /// Rolling-friction torque on `body` (EDEM constant directional model), capped so that it
+  /// cannot reverse the spin within one step (a constant torque would otherwise make
+  /// resting particles chatter). Compares squares: one square root (|ω|) per call.
+  Eigen::Vector3d rolling(int body, double mu_r, double fn, double lever) const {
+    return rolling_torque(mu_r, fn, lever, w_eval[body], b.L[body].squaredNorm() / (dt * dt));
+  }
+
+  /// Distance from a body's centre to a contact point on its element sphere of radius r at
+  /// overlap δ: exact without a square root when the body is a plain sphere.
+  double lever(int body, const Eigen::Vector3d& xc, double r, double delta) const {
+    return shape_is_sphere[b.shape[body]] ? r - 0.5 * delta : (xc - b.x[body]).norm();
+  }
+
   /// Applies one contact on element i (body bi) at point xc; other body bj (−1: wall).
-  void apply(int tid, int bi, int bj, const Eigen::Vector3d& xc, const ContactResult& c, const PairLaw& law) {
+  void apply(int tid, int bi, int bj, const Eigen::Vector3d& xc, const ContactResult& c, const PairLaw& law,
+             double lever_i, double lever_j) {
     auto& F = tf[tid];
     auto& T = tt[tid];
     F[bi] += c.force;
     T[bi] += (xc - b.x[bi]).cross(c.force);
-    auto roll = [&](int body) {
-      const double lever = (xc - b.x[body]).norm();
-      Eigen::Vector3d tr = rolling_torque(law.mu_r, c.fn_magnitude, lever, w_eval[body]);
-      // A constant torque must not reverse the spin within one step (it would chatter).
-      const double cap = b.L[body].norm() / dt;
-      const double len = tr.norm();
-      if (len > cap) tr *= cap / len;
-      T[body] += tr;
-    };
-    if (law.mu_r > 0.0) roll(bi);
+    if (law.mu_r > 0.0) T[bi] += rolling(bi, law.mu_r, c.fn_magnitude, lever_i);
     if (bj >= 0) {
       F[bj] -= c.force;
       T[bj] -= (xc - b.x[bj]).cross(c.force);
-      if (law.mu_r > 0.0) roll(bj);
+      if (law.mu_r > 0.0) T[bj] += rolling(bj, law.mu_r, c.fn_magnitude, lever_j);
     }
   }
 
@@ -332,7 +337,7 @@ struct Simulation::Impl {
           const double d2 = d.squaredNorm();
           ContactHistory& h = nl.history[k];
           if (d2 >= reach_ij * reach_ij && !h.bonded) {  // most listed pairs: apart, no sqrt
-            h.xi.setZero();
+            if (h.xi.x() != 0.0 || h.xi.y() != 0.0 || h.xi.z() != 0.0) h.xi.setZero();  // no store when clean
             continue;
           }
           const double dist = std::sqrt(d2);
@@ -348,7 +353,7 @@ struct Simulation::Impl {
           if (!c.active) continue;
           ++n_contacts;
           worst = std::max(worst, delta / std::min(e.r[i], e.r[j]));
-          apply(tid, bi, bj, xc, c, law);
+          apply(tid, bi, bj, xc, c, law, lever(bi, xc, e.r[i], delta), lever(bj, xc, e.r[j], delta));
         }
         // element–plane
         for (std::size_t p = 0; p < planes.size(); ++p) {
@@ -367,7 +372,7 @@ struct Simulation::Impl {
           const double delta = e.r[i] - dist;
           ContactHistory& h = plane_history[i * planes.size() + p];
           if (delta <= 0.0 && !h.bonded) {
-            h.xi.setZero();
+            if (h.xi.x() != 0.0 || h.xi.y() != 0.0 || h.xi.z() != 0.0) h.xi.setZero();
             continue;
           }
           ContactKinematics kin{normal, delta, e.r[i], b.mass[bi], Eigen::Vector3d::Zero()};
@@ -377,7 +382,7 @@ struct Simulation::Impl {
           if (!c.active) continue;
           ++n_contacts;
           worst = std::max(worst, delta / e.r[i]);
-          apply(tid, bi, -1, xc, c, law);
+          apply(tid, bi, -1, xc, c, law, lever(bi, xc, e.r[i], delta), 0.0);
         }
         // element–mesh
         if (!mesh_candidates[i].empty() || !mesh_memory[i].empty()) {
@@ -414,7 +419,7 @@ struct Simulation::Impl {
               memory.push_back({key, h});
               ++n_contacts;
               worst = std::max(worst, delta / e.r[i]);
-              apply(tid, bi, -1, xc, c, law);
+              apply(tid, bi, -1, xc, c, law, lever(bi, xc, e.r[i], delta), 0.0);
             }
           }
           mesh_memory[i] = memory;

@@ -109,16 +109,21 @@ inline ContactResult evaluate_contact(const PairLaw& law, const ContactKinematic
   out.active = true;
   const double vn = k.v_rel.dot(k.n);
   const double sn = 2.0 * law.E_star * a;
-  const double fn = fn_el + 2.0 * kSqrt5over6 * law.beta * std::sqrt(sn * k.m_eff) * vn;
+  const double sqrt_sn_m = std::sqrt(sn * k.m_eff);
+  const double fn = fn_el + 2.0 * kSqrt5over6 * law.beta * sqrt_sn_m * vn;
   const Eigen::Vector3d vt = k.v_rel - vn * k.n;
   // Spring history: rotate into the current tangent plane keeping its length, then add.
-  const double xi_len = history.xi.norm();
-  history.xi -= history.xi.dot(k.n) * k.n;
-  const double xi_proj = history.xi.norm();
-  if (xi_proj > 0.0) history.xi *= xi_len / xi_proj;
+  const double xi_len2 = history.xi.squaredNorm();
+  if (xi_len2 > 0.0) {
+    const double xn = history.xi.dot(k.n);
+    history.xi -= xn * k.n;
+    const double proj2 = xi_len2 - xn * xn;
+    if (proj2 > 0.0) history.xi *= std::sqrt(xi_len2 / proj2);
+  }
   history.xi += vt * dt;
   const double st = 8.0 * law.G_star * a;
-  Eigen::Vector3d ft = -st * history.xi + 2.0 * kSqrt5over6 * law.beta * std::sqrt(st * k.m_eff) * vt;
+  // √(S_t m*) = √(4G*/E*) √(S_n m*): one square root serves both dampers.
+  Eigen::Vector3d ft = -st * history.xi + 2.0 * kSqrt5over6 * law.beta * law.root_st_over_sn * sqrt_sn_m * vt;
   const double cap = law.mu * std::abs(law.gamma > 0.0 ? f_rep : fn);
   const double ft_len = ft.norm();
   if (ft_len > cap) {
@@ -131,11 +136,16 @@ inline ContactResult evaluate_contact(const PairLaw& law, const ContactKinematic
 }
 
 /// Rolling friction torque on body i (EDEM constant directional model):
-/// τ = −μ_r |F_n| R_i ω̂_i, R_i = distance of the contact point from i's centre.
-inline Eigen::Vector3d rolling_torque(double mu_r, double fn, double lever, const Eigen::Vector3d& omega) {
-  const double w = omega.norm();
-  if (mu_r <= 0.0 || w == 0.0) return Eigen::Vector3d::Zero();
-  return -(mu_r * fn * lever / w) * omega;
+/// τ = −μ_r |F_n| R_i ω̂_i, R_i = distance of the contact point from i's centre; its
+/// magnitude is limited to √max_magnitude2 (the engine passes (|L|/dt)² so that the torque
+/// cannot reverse the spin within a step). One square root.
+inline Eigen::Vector3d rolling_torque(double mu_r, double fn, double lever, const Eigen::Vector3d& omega,
+                                      double max_magnitude2 = HUGE_VAL) {
+  const double w2 = omega.squaredNorm();
+  if (mu_r <= 0.0 || w2 == 0.0) return Eigen::Vector3d::Zero();
+  double mag = mu_r * fn * lever;
+  if (mag * mag > max_magnitude2) mag = std::sqrt(max_magnitude2);
+  return (-mag / std::sqrt(w2)) * omega;
 }
 
 }  // namespace pb::dem

@@ -29,6 +29,7 @@ struct PairLaw {
   double mu = 0.0;
   double mu_r = 0.0;
   double gamma = 0.0;
+  double root_st_over_sn = 0.0;  ///< √(S_t/S_n) = √(4G*/E*), for the tangential damper
 };
 
 /// Materials by index, with a complete symmetric table of pair laws.
