@@ -10,3 +10,7 @@ add_library(pb_core STATIC
 target_include_directories(pb_core PUBLIC include)
 target_link_libraries(pb_core PUBLIC fmt::fmt Eigen3::Eigen
   PRIVATE pb_warnings assimp::assimp OpenMP::OpenMP_CXX)
+
+# The one VTK translation unit, in its own library so only its users link VTK.
+add_library(pb_vtkio STATIC src/point_cloud_vtp.cpp)
+target_link_libraries(pb_vtkio PUBLIC pb_core PRIVATE pb_warnings VTK::CommonCore VTK::CommonDataModel VTK::IOXML)

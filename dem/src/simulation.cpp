@@ -161,51 +161,46 @@ struct Simulation::Impl {
     return static_cast<int>(b.size()) - 1;
   }
 
+  /// Keeps the entries of v whose flag in `keep` is set (stride: entries per flag).
+  template <class T>
+  static void compact(std::vector<T>& v, const std::vector<char>& keep, std::size_t stride = 1) {
+    std::size_t out = 0;
+    for (std::size_t k = 0; k < keep.size(); ++k)
+      if (keep[k])
+        for (std::size_t s = 0; s < stride; ++s) v[out++] = std::move(v[k * stride + s]);
+    v.resize(out);
+  }
+
   /// Removes the bodies flagged in `gone`, keeping the order of the rest.
   void remove_bodies(const std::vector<char>& gone) {
-    BodyState nb;
-    ElementState ne;
-    std::vector<int> nlocal, nfirst, new_to_old;
-    std::vector<ContactHistory> nplane;
-    std::vector<std::vector<MeshContactMemory>> nmem;
-    std::vector<std::vector<int>> ncand;
-    for (std::size_t i = 0; i < b.size(); ++i) {
-      if (gone[i]) continue;
-      nb.id.push_back(b.id[i]);
-      nb.shape.push_back(b.shape[i]);
-      nb.material.push_back(b.material[i]);
-      nb.x.push_back(b.x[i]);
-      nb.v.push_back(b.v[i]);
-      nb.omega.push_back(b.omega[i]);
-      nb.L.push_back(b.L[i]);
-      nb.q.push_back(b.q[i]);
-      nb.mass.push_back(b.mass[i]);
-      nb.inertia.push_back(b.inertia[i]);
-      nb.force.push_back(b.force[i]);
-      nb.torque.push_back(b.torque[i]);
-      nfirst.push_back(static_cast<int>(ne.size()));
-      const int ne_body = static_cast<int>(nb.size()) - 1;
-      const int count = static_cast<int>(sc.shapes[b.shape[i]].spheres.size());
-      for (int k = 0; k < count; ++k) {
-        const int old = body_first[i] + k;
-        ne.body.push_back(ne_body);
-        ne.x.push_back(e.x[old]);
-        ne.r.push_back(e.r[old]);
-        nlocal.push_back(e_local[old]);
-        new_to_old.push_back(old);
-        nplane.insert(nplane.end(), plane_history.begin() + old * planes.size(),
-                      plane_history.begin() + (old + 1) * planes.size());
-        nmem.push_back(std::move(mesh_memory[old]));
-        ncand.push_back(std::move(mesh_candidates[old]));
-      }
+    std::vector<char> keep_body(b.size()), keep_elem(e.size());
+    for (std::size_t i = 0; i < b.size(); ++i) keep_body[i] = !gone[i];
+    for (std::size_t k = 0; k < e.size(); ++k) keep_elem[k] = !gone[e.body[k]];
+    // Renumber: new body and element indices, and the element map for history transfer.
+    std::vector<int> new_body(b.size(), -1), new_to_old;
+    int nbodies = 0;
+    for (std::size_t i = 0; i < b.size(); ++i)
+      if (keep_body[i]) new_body[i] = nbodies++;
+    for (std::size_t k = 0; k < e.size(); ++k)
+      if (keep_elem[k]) new_to_old.push_back(static_cast<int>(k));
+    for (auto* v : {&b.shape, &b.material}) compact(*v, keep_body);
+    for (auto* v : {&b.x, &b.v, &b.omega, &b.L, &b.inertia, &b.force, &b.torque}) compact(*v, keep_body);
+    compact(b.id, keep_body);
+    compact(b.q, keep_body);
+    compact(b.mass, keep_body);
+    compact(body_first, keep_body);
+    compact(e.body, keep_elem);
+    compact(e.x, keep_elem);
+    compact(e.r, keep_elem);
+    compact(e_local, keep_elem);
+    compact(plane_history, keep_elem, planes.size());
+    compact(mesh_memory, keep_elem);
+    compact(mesh_candidates, keep_elem);
+    for (auto& body : e.body) body = new_body[body];
+    for (std::size_t i = 0, first = 0; i < b.size(); ++i) {
+      body_first[i] = static_cast<int>(first);
+      first += sc.shapes[b.shape[i]].spheres.size();
     }
-    b = std::move(nb);
-    e = std::move(ne);
-    e_local = std::move(nlocal);
-    body_first = std::move(nfirst);
-    plane_history = std::move(nplane);
-    mesh_memory = std::move(nmem);
-    mesh_candidates = std::move(ncand);
     pending_new_to_old = std::move(new_to_old);
     rebuild_needed = true;
   }
@@ -650,62 +645,98 @@ Eigen::Vector3d Simulation::angular_momentum() const {
 // ---- checkpoint ----------------------------------------------------------------------
 namespace {
 
-constexpr char kMagic[8] = {'P', 'B', 'D', 'E', 'M', 'C', 'K', '1'};
+constexpr char kMagic[8] = {'P', 'B', 'D', 'E', 'M', 'C', 'K', '2'};
 
-template <class T>
-void put(std::ostream& os, const T& v) {
-  os.write(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-template <class T>
-void put_vec(std::ostream& os, const std::vector<T>& v) {
-  put<std::uint64_t>(os, v.size());
-  if (!v.empty()) os.write(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());
-}
-template <class T>
-void get(std::istream& is, T& v) {
-  is.read(reinterpret_cast<char*>(&v), sizeof(T));
-}
-template <class T>
-void get_vec(std::istream& is, std::vector<T>& v) {
-  std::uint64_t n = 0;
-  get(is, n);
-  if (!is || n > (1ull << 34)) throw Error("dem: checkpoint is truncated or corrupt");
-  v.resize(n);
-  if (n) is.read(reinterpret_cast<char*>(v.data()), sizeof(T) * n);
+/// Binary archive writer/reader with one interface, so save and load list the state once.
+struct OutArchive {
+  std::ostream& os;
+  template <class T>
+  void scalar(const T& v) {
+    os.write(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    scalar<std::uint64_t>(v.size());
+    if (!v.empty()) os.write(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());
+  }
+  template <class T>
+  void nested(const std::vector<std::vector<T>>& v) {
+    scalar<std::uint64_t>(v.size());
+    for (const auto& x : v) vec(x);
+  }
+  void text(const std::string& s) {
+    scalar<std::uint64_t>(s.size());
+    os.write(s.data(), s.size());
+  }
+};
+
+struct InArchive {
+  std::istream& is;
+  void check(std::uint64_t n) {
+    if (!is || n > (1ull << 34)) throw Error("dem: checkpoint is truncated or corrupt");
+  }
+  template <class T>
+  void scalar(T& v) {
+    is.read(reinterpret_cast<char*>(&v), sizeof(T));
+  }
+  template <class T>
+  void vec(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    scalar(n);
+    check(n);
+    v.resize(n);
+    if (n) is.read(reinterpret_cast<char*>(v.data()), sizeof(T) * n);
+  }
+  template <class T>
+  void nested(std::vector<std::vector<T>>& v) {
+    std::uint64_t n = 0;
+    scalar(n);
+    check(n);
+    v.resize(n);
+    for (auto& x : v) vec(x);
+  }
+  void text(std::string& s) {
+    std::uint64_t n = 0;
+    scalar(n);
+    check(n);
+    s.resize(n);
+    is.read(s.data(), n);
+  }
+};
+
+/// Every piece of state a bit-for-bit resume needs, in one list for both directions.
+template <class Archive, class State>
+void archive_state(Archive& ar, State& m, std::string& rng_text) {
+  ar.scalar(m.t);
+  ar.scalar(m.step_index);
+  ar.scalar(m.stats);
+  ar.scalar(m.next_id);
+  ar.scalar(m.rebuild_needed);
+  auto& b = m.b;
+  ar.vec(b.id), ar.vec(b.shape), ar.vec(b.material), ar.vec(b.x), ar.vec(b.v), ar.vec(b.omega);
+  ar.vec(b.L), ar.vec(b.q), ar.vec(b.mass), ar.vec(b.inertia), ar.vec(b.force), ar.vec(b.torque);
+  ar.vec(m.e.body), ar.vec(m.e.x), ar.vec(m.e.r), ar.vec(m.e_local), ar.vec(m.body_first);
+  ar.vec(m.nl.offset), ar.vec(m.nl.j), ar.vec(m.nl.history), ar.vec(m.nl.ref_x);
+  ar.vec(m.plane_history);
+  ar.nested(m.mesh_candidates);
+  ar.nested(m.mesh_memory);
+  ar.vec(m.mesh_ref_disp);
+  ar.vec(m.factories);
+  ar.text(rng_text);
+  ar.scalar(m.contacts);
 }
 
 }  // namespace
 
 void Simulation::save_checkpoint(const std::filesystem::path& path) const {
   const Impl& m = *impl_;
+  std::ostringstream rng;
+  rng << m.rng;
+  std::string rng_text = rng.str();
   write_file_atomic(path, [&](std::ostream& os) {
     os.write(kMagic, 8);
-    put(os, m.t);
-    put(os, m.step_index);
-    put(os, m.stats);
-    put(os, m.next_id);
-    put(os, m.rebuild_needed);
-    const auto& b = m.b;
-    put_vec(os, b.id); put_vec(os, b.shape); put_vec(os, b.material);
-    put_vec(os, b.x); put_vec(os, b.v); put_vec(os, b.omega); put_vec(os, b.L); put_vec(os, b.q);
-    put_vec(os, b.mass); put_vec(os, b.inertia); put_vec(os, b.force); put_vec(os, b.torque);
-    put_vec(os, m.e.body); put_vec(os, m.e.x); put_vec(os, m.e.r);
-    put_vec(os, m.e_local); put_vec(os, m.body_first);
-    put_vec(os, m.nl.offset); put_vec(os, m.nl.j); put_vec(os, m.nl.history); put_vec(os, m.nl.ref_x);
-    put_vec(os, m.plane_history);
-    put<std::uint64_t>(os, m.mesh_candidates.size());
-    for (std::size_t i = 0; i < m.mesh_candidates.size(); ++i) {
-      put_vec(os, m.mesh_candidates[i]);
-      put_vec(os, m.mesh_memory[i]);
-    }
-    put_vec(os, m.mesh_ref_disp);
-    put_vec(os, m.factories);
-    std::ostringstream rng;
-    rng << m.rng;
-    const std::string r = rng.str();
-    put<std::uint64_t>(os, r.size());
-    os.write(r.data(), r.size());
-    put(os, m.contacts);
+    OutArchive ar{os};
+    archive_state(ar, m, rng_text);
   });
 }
 
@@ -715,43 +746,20 @@ void Simulation::load_checkpoint(const std::filesystem::path& path) {
   char magic[8];
   is.read(magic, 8);
   if (!is || std::memcmp(magic, kMagic, 8) != 0)
-    throw Error(fmt::format("dem: '{}' is not a powderbench checkpoint", path.string()));
+    throw Error(fmt::format("dem: '{}' is not a powderbench checkpoint (or from another version)", path.string()));
   Impl& m = *impl_;
-  get(is, m.t);
-  get(is, m.step_index);
-  get(is, m.stats);
-  get(is, m.next_id);
-  get(is, m.rebuild_needed);
-  auto& b = m.b;
-  get_vec(is, b.id); get_vec(is, b.shape); get_vec(is, b.material);
-  get_vec(is, b.x); get_vec(is, b.v); get_vec(is, b.omega); get_vec(is, b.L); get_vec(is, b.q);
-  get_vec(is, b.mass); get_vec(is, b.inertia); get_vec(is, b.force); get_vec(is, b.torque);
-  get_vec(is, m.e.body); get_vec(is, m.e.x); get_vec(is, m.e.r);
-  get_vec(is, m.e_local); get_vec(is, m.body_first);
-  get_vec(is, m.nl.offset); get_vec(is, m.nl.j); get_vec(is, m.nl.history); get_vec(is, m.nl.ref_x);
-  get_vec(is, m.plane_history);
-  std::uint64_t n = 0;
-  get(is, n);
-  if (!is || n != m.e.size()) throw Error(fmt::format("dem: checkpoint '{}' is corrupt", path.string()));
-  m.mesh_candidates.resize(n);
-  m.mesh_memory.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    get_vec(is, m.mesh_candidates[i]);
-    get_vec(is, m.mesh_memory[i]);
-  }
-  get_vec(is, m.mesh_ref_disp);
-  get_vec(is, m.factories);
-  std::uint64_t len = 0;
-  get(is, len);
-  std::string r(len, '\0');
-  is.read(r.data(), len);
-  std::istringstream rng(r);
-  rng >> m.rng;
-  get(is, m.contacts);
+  InArchive ar{is};
+  std::string rng_text;
+  archive_state(ar, m, rng_text);
   if (!is) throw Error(fmt::format("dem: checkpoint '{}' is truncated", path.string()));
-  for (const auto s : b.shape)
-    if (s < 0 || s >= static_cast<int>(m.sc.shapes.size()))
-      throw Error(fmt::format("dem: checkpoint '{}' does not match this scenario", path.string()));
+  std::istringstream rng(rng_text);
+  rng >> m.rng;
+  const std::size_t n = m.e.size();
+  bool ok = m.mesh_candidates.size() == n && m.mesh_memory.size() == n && m.plane_history.size() == n * m.planes.size() &&
+            m.nl.offset.size() == n + 1 && m.mesh_ref_disp.size() == m.meshes.size() &&
+            m.factories.size() == m.sc.factories.size();
+  for (const auto s : m.b.shape) ok = ok && s >= 0 && s < static_cast<int>(m.sc.shapes.size());
+  if (!ok) throw Error(fmt::format("dem: checkpoint '{}' does not match this scenario", path.string()));
   m.pending_new_to_old.clear();
 }
 

@@ -104,6 +104,36 @@ TEST(Engine, BodiesLeavingTheDomainAreCounted) {
   EXPECT_EQ(sim.bodies().size(), 0u);
 }
 
+TEST(Engine, RemovalKeepsTheOthersAndTheirContacts) {
+  Interaction in;
+  in.restitution = 0.3;
+  in.friction = 0.5;
+  const double r = 0.5e-3;
+  Scenario s = base_scenario(in, r);
+  s.gravity = {0, 0, -9.81};
+  s.domain = Eigen::AlignedBox3d(Eigen::Vector3d(-1, -1, -0.005), Eigen::Vector3d(1, 1, 1));
+  Wall ledge;  // a floor under x > 0 only: bodies at x < 0 fall out of the domain
+  ledge.kind = Wall::Kind::mesh;
+  ledge.material = 1;
+  ledge.mesh.vertices = {{0, -0.01, 0}, {0.01, -0.01, 0}, {0.01, 0.01, 0}, {0, 0.01, 0}};
+  ledge.mesh.faces = {{0, 1, 2}, {0, 2, 3}};
+  s.walls.push_back(ledge);
+  s.particles.push_back(ball({-0.003, 0, 2 * r}));      // falls
+  s.particles.push_back(ball({0.003, 0, r}));           // rests on the ledge
+  s.particles.push_back(ball({0.003, 0, 3 * r}));       // rests on the one below
+  s.particles.push_back(ball({-0.006, 0, 4 * r}));      // falls
+  Simulation sim(std::move(s));
+  sim.run_until(0.2);
+  EXPECT_EQ(sim.stats().lost, 2);
+  ASSERT_EQ(sim.bodies().size(), 2u);
+  EXPECT_EQ(sim.bodies().id[0], 1);
+  EXPECT_EQ(sim.bodies().id[1], 2);
+  EXPECT_NEAR(sim.bodies().x[0].z(), r, 0.01 * r);
+  EXPECT_NEAR(sim.bodies().x[1].z(), 3 * r, 0.02 * r);
+  EXPECT_LT(sim.kinetic_energy(), 1e-12);
+  EXPECT_EQ(sim.contact_count(), 2u);
+}
+
 TEST(Engine, BlowUpIsReportedWithItsLikelyCause) {
   Interaction in;
   Scenario s = base_scenario(in);

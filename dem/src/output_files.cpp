@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include "pb/core/atomic_file.hpp"
+#include "pb/core/point_cloud_vtp.hpp"
 #include "pb/dem/run.hpp"
 
 namespace pb::dem {
@@ -32,6 +33,25 @@ void write_spheres_csv(const std::filesystem::path& path, const Simulation& sim)
                         e.x[k].x(), e.x[k].y(), e.x[k].z(), e.r[k]);
     }
   });
+}
+
+void write_spheres_vtp(const std::filesystem::path& path, const Simulation& sim) {
+  const auto& b = sim.bodies();
+  const auto& e = sim.elements();
+  PointCloud cloud;
+  cloud.points = e.x;
+  std::vector<Eigen::Vector3d> velocity(e.size());
+  std::vector<int> particle(e.size()), material(e.size());
+  for (std::size_t k = 0; k < e.size(); ++k) {
+    velocity[k] = b.v[e.body[k]];
+    particle[k] = static_cast<int>(b.id[e.body[k]]);
+    material[k] = b.material[e.body[k]];
+  }
+  cloud.scalars = {{"radius", e.r}};
+  cloud.vectors = {{"velocity", velocity}};
+  cloud.integers = {{"particle", particle}, {"material", material}};
+  cloud.active_scalars = "radius";
+  write_point_cloud_vtp(path, cloud);
 }
 
 void write_pvd(const std::filesystem::path& path, const std::vector<std::pair<double, std::string>>& entries) {
