@@ -15,4 +15,8 @@ echo
 echo "== demo: quality vs number of spheres (1..6) =="
 ./build/app/powderbench -q shape demo/peanut.stl --sweep 1..6 -o demo/peanut.sweep.json
 echo
-echo "Outputs are in demo/ (open demo/peanut.clump.vtp in ParaView with a Sphere glyph scaled by 'diameter')."
+echo "== demo: a DEM run — beads and clumps dropped into a box on a vibrating plate =="
+./build/app/powderbench dem run data/examples/drop_and_roll.yaml -o demo/drop_out --no-progress
+echo
+echo "Outputs are in demo/: open demo/peanut.clump.vtp (Glyph: Sphere, scale by 'diameter') or"
+echo "demo/drop_out/spheres.pvd (Glyph: Sphere, scale by 'radius', factor 2) in ParaView."

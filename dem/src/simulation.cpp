@@ -451,19 +451,27 @@ struct Simulation::Impl {
   }
   Eigen::Vector3d omega_of(int i, const Eigen::Quaterniond& q) const { return omega_of(i, q, b.L[i]); }
 
-  void kick(double h) {
-#pragma omp parallel for schedule(static) if (b.size() > kParallelMin)
-    for (int i = 0; i < static_cast<int>(b.size()); ++i) {
-      b.v[i] += b.force[i] * (h / b.mass[i]);
-      b.L[i] += b.torque[i] * h;
-      b.omega[i] = omega_of(i, b.q[i]);
-    }
+  /// Half kick: v += F h/m, L += τ h, ω from L.
+  void kick_body(int i, double h) {
+    b.v[i] += b.force[i] * (h / b.mass[i]);
+    b.L[i] += b.torque[i] * h;
+    b.omega[i] = omega_of(i, b.q[i]);
   }
 
-  void drift() {
+  void kick(double h) {
 #pragma omp parallel for schedule(static) if (b.size() > kParallelMin)
+    for (int i = 0; i < static_cast<int>(b.size()); ++i) kick_body(i, h);
+  }
+
+  /// First half kick and drift in one pass over the bodies (x, q and element positions at
+  /// t + dt). Throws if a body's state is no longer finite.
+  void kick_and_drift() {
+    long bad = -1;
+#pragma omp parallel for schedule(static) if (b.size() > kParallelMin) reduction(max : bad)
     for (int i = 0; i < static_cast<int>(b.size()); ++i) {
+      kick_body(i, 0.5 * dt);
       b.x[i] += b.v[i] * dt;
+      if (!b.x[i].allFinite() || !b.v[i].allFinite()) bad = std::max(bad, static_cast<long>(i));
       if (shape_is_sphere[b.shape[i]]) {
         // ω is constant over the step for isotropic inertia; q̇ = ½ (0, ω) q to first order
         // (a sphere's orientation only labels it, and this needs no trigonometry).
@@ -483,14 +491,10 @@ struct Simulation::Impl {
       for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k)
         e.x[body_first[i] + k] = b.x[i] + R * s.spheres[k].centre;
     }
-  }
-
-  void check_finite() const {
-    for (std::size_t i = 0; i < b.size(); ++i)
-      if (!b.x[i].allFinite() || !b.v[i].allFinite())
-        throw Error(fmt::format("dem: blow-up at t = {:.6g} s: body {} has a non-finite position or velocity; "
-                                "the time step {:.3g} s is probably too large for the stiffness",
-                                t, b.id[i], dt));
+    if (bad >= 0)
+      throw Error(fmt::format("dem: blow-up at t = {:.6g} s: body {} has a non-finite position or velocity; "
+                              "the time step {:.3g} s is probably too large for the stiffness",
+                              t + dt, b.id[bad], dt));
   }
 
   void remove_escaped() {
@@ -578,11 +582,9 @@ struct Simulation::Impl {
 
   // ---- the step ----------------------------------------------------------------------
   void step() {
-    kick(0.5 * dt);
-    drift();
+    kick_and_drift();
     t += dt;
     ++step_index;
-    check_finite();
     remove_escaped();
     run_factories();
     if (needs_rebuild()) rebuild();
