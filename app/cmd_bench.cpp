@@ -93,7 +93,7 @@ int bench_pour(long bodies, bool clumps, double settle, long steps, const std::v
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double rate = steps * static_cast<double>(sim.elements().size()) / sec;
     if (base == 0.0) base = rate;
-    fmt::print("{:>8} {:>10} {:>10} {:>14.0f} {:>14.3g} {:>12.0f}   ({:.2f}x per-thread-1 rate)\n", th, sim.elements().size(),
+    fmt::print("{:>8} {:>10} {:>10} {:>14.0f} {:>14.3g} {:>12.0f}   ({:.2f}x the first row)\n", th, sim.elements().size(),
                sim.contact_count(), steps / sec, rate, bytes, rate / base);
   }
   return 0;
