@@ -268,18 +268,30 @@ Scenario load_scenario(const std::filesystem::path& path) {
     for (std::size_t i = 0; i < list.size(); ++i) {
       const auto key = fmt::format("walls[{}]", i);
       const auto& n = list[i];
-      r.allow(n, key, {"plane", "box", "cylinder", "mesh", "units", "material", "motion", "name"});
+      r.allow(n, key, {"plane", "rectangle", "box", "cylinder", "mesh", "units", "material", "motion", "name"});
       Wall w;
       w.name = n["name"] ? r.text(n["name"], key + ".name") : key;
       w.material = s.materials.index(r.text(r.need(n, "material", key), key + ".material"), r.file + ": " + key + ".material");
-      const int kinds = (n["plane"] ? 1 : 0) + (n["box"] ? 1 : 0) + (n["cylinder"] ? 1 : 0) + (n["mesh"] ? 1 : 0);
-      if (kinds != 1) r.fail(key, "give exactly one of plane, box, cylinder, mesh");
+      const int kinds = (n["plane"] ? 1 : 0) + (n["rectangle"] ? 1 : 0) + (n["box"] ? 1 : 0) + (n["cylinder"] ? 1 : 0) +
+                        (n["mesh"] ? 1 : 0);
+      if (kinds != 1) r.fail(key, "give exactly one of plane, rectangle, box, cylinder, mesh");
       if (n["units"] && !n["mesh"]) r.fail(key + ".units", "only applies to mesh walls");
       if (n["plane"]) {
         w.kind = Wall::Kind::plane;
         r.allow(n["plane"], key + ".plane", {"point", "normal"});
         w.point = r.vec3(r.need(n["plane"], "point", key + ".plane"), key + ".plane.point");
         w.normal = r.vec3(r.need(n["plane"], "normal", key + ".plane"), key + ".plane.normal");
+      } else if (n["rectangle"]) {
+        // A finite plane: corner + two edge vectors, as a two-triangle mesh wall (edges and
+        // corners then contact like any mesh feature).
+        r.allow(n["rectangle"], key + ".rectangle", {"corner", "edge1", "edge2"});
+        const Eigen::Vector3d c = r.vec3(r.need(n["rectangle"], "corner", key + ".rectangle"), key + ".rectangle.corner");
+        const Eigen::Vector3d e1 = r.vec3(r.need(n["rectangle"], "edge1", key + ".rectangle"), key + ".rectangle.edge1");
+        const Eigen::Vector3d e2 = r.vec3(r.need(n["rectangle"], "edge2", key + ".rectangle"), key + ".rectangle.edge2");
+        if (!(e1.cross(e2).norm() > 0)) r.fail(key + ".rectangle", "edge1 and edge2 must span a plane");
+        w.kind = Wall::Kind::mesh;
+        w.mesh.vertices = {c, c + e1, c + e1 + e2, c + e2};
+        w.mesh.faces = {{0, 1, 2}, {0, 2, 3}};
       } else if (n["box"]) {
         w.kind = Wall::Kind::box;
         r.allow(n["box"], key + ".box", {"min", "max"});

@@ -27,6 +27,7 @@ factories:
   - {shape: duo, material: glass, count: 5, region: {box: {min: [-0.004, -0.004, 0.005], max: [0.004, 0.004, 0.01]}}}
 walls:
   - {box: {min: [-0.005, -0.005, 0], max: [0.005, 0.005, 0.02]}, material: perspex}
+  - {rectangle: {corner: [-0.004, -0.004, 0.001], edge1: [0.008, 0, 0], edge2: [0, 0.008, 0]}, material: perspex}
   - {plane: {point: [0, 0, 0], normal: [0, 0, 1]}, material: perspex,
      motion: {type: vibrate, amplitude: 0.001, frequency: 8, axis: [0, 0, 1]}}
 output: {every: 0.005, vtk: true, csv: true, checkpoint_every: 0.005}
@@ -63,7 +64,9 @@ TEST(ScenarioFile, TheDocumentedKeysLoad) {
   EXPECT_LT(s.shapes[1].volume, 2 * 4.0 / 3.0 * 3.14159265 * std::pow(0.4e-3, 3));  // union, not the sum
   EXPECT_EQ(s.particles.size(), 1u);
   EXPECT_EQ(s.factories[0].count, 5);
-  EXPECT_EQ(s.walls[1].motion.kind, Motion::Kind::vibrate);
+  EXPECT_EQ(s.walls[2].motion.kind, Motion::Kind::vibrate);
+  EXPECT_EQ(s.walls[1].kind, Wall::Kind::mesh);  // a rectangle is a two-triangle mesh
+  EXPECT_EQ(s.walls[1].mesh.faces.size(), 2u);
   EXPECT_GT(resolve_time_step(s), 0.0);
   // Rayleigh step of the smallest element sphere (0.4 mm), thesis eq. 3.3.
   EXPECT_NEAR(resolve_time_step(s), 0.2 * rayleigh_time(0.4e-3, s.materials.material(0)), 1e-15);
