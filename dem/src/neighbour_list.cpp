@@ -12,6 +12,7 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
   std::swap(old.offset, offset);
   std::swap(old.j, j);
   std::swap(old.history, history);
+  std::swap(old.active, active);
   ref_x = x;
   offset.assign(n + 1, 0);
   if (n == 0) return;
@@ -67,6 +68,7 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
   for (int i = 0; i < n; ++i) offset[i + 1] = offset[i] + static_cast<int>(rows[i].size());
   j.resize(offset[n]);
   history.assign(offset[n], ContactHistory{});
+  active.assign(offset[n], 0);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
     std::copy(rows[i].begin(), rows[i].end(), j.begin() + offset[i]);
@@ -77,7 +79,10 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
       const int oj = j[k] < static_cast<int>(new_to_old.size()) ? new_to_old[j[k]] : -1;
       if (oj < 0) continue;
       const auto it = std::lower_bound(row_begin, row_end, oj);
-      if (it != row_end && *it == oj) history[k] = old.history[it - old.j.begin()];
+      if (it != row_end && *it == oj) {
+        history[k] = old.history[it - old.j.begin()];
+        active[k] = old.active[it - old.j.begin()];
+      }
     }
   }
 }

@@ -2,6 +2,7 @@
 // Linked-cell neighbour list with a Verlet skin: CSR rows (i < j, different bodies), each row
 // sorted by j, with the contact history of every pair carried across rebuilds.
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "pb/dem/contact_law.hpp"
@@ -12,6 +13,7 @@ struct NeighbourList {
   std::vector<int> offset;               ///< row starts, size n+1
   std::vector<int> j;                    ///< partner element
   std::vector<ContactHistory> history;   ///< per pair
+  std::vector<std::uint8_t> active;      ///< per pair: history in use (1 byte to test, not 32)
   std::vector<Eigen::Vector3d> ref_x;    ///< element positions at the last build
 
   /// Rebuilds for elements at x with radii r and owners body; pairs closer than

@@ -330,11 +330,16 @@ struct Simulation::Impl {
           const Eigen::Vector3d d = e.x[i] - e.x[j];
           const double reach_ij = e.r[i] + e.r[j];
           const double d2 = d.squaredNorm();
-          ContactHistory& h = nl.history[k];
-          if (d2 >= reach_ij * reach_ij && !h.bonded) {  // most listed pairs: apart, no sqrt
-            if (h.xi.x() != 0.0 || h.xi.y() != 0.0 || h.xi.z() != 0.0) h.xi.setZero();  // no store when clean
-            continue;
+          if (d2 >= reach_ij * reach_ij) {  // most listed pairs: apart, no square root
+            if (!nl.active[k]) continue;    // and no history to touch
+            ContactHistory& h = nl.history[k];
+            if (!h.bonded) {
+              h = ContactHistory{};
+              nl.active[k] = 0;
+              continue;
+            }
           }
+          ContactHistory& h = nl.history[k];
           const double dist = std::sqrt(d2);
           const double delta = reach_ij - dist;
           ContactKinematics kin;
@@ -345,6 +350,7 @@ struct Simulation::Impl {
           const Eigen::Vector3d xc = e.x[i] - (e.r[i] - 0.5 * delta) * kin.n;
           kin.v_rel = point_velocity(bi, xc) - point_velocity(bj, xc);
           const ContactResult c = evaluate_contact(law, kin, dt, h);
+          nl.active[k] = c.active || h.bonded;
           if (!c.active) continue;
           ++n_contacts;
           worst = std::max(worst, delta / std::min(e.r[i], e.r[j]));
@@ -647,7 +653,7 @@ Eigen::Vector3d Simulation::angular_momentum() const {
 // ---- checkpoint ----------------------------------------------------------------------
 namespace {
 
-constexpr char kMagic[8] = {'P', 'B', 'D', 'E', 'M', 'C', 'K', '2'};
+constexpr char kMagic[8] = {'P', 'B', 'D', 'E', 'M', 'C', 'K', '3'};
 
 /// Binary archive writer/reader with one interface, so save and load list the state once.
 struct OutArchive {
@@ -718,7 +724,7 @@ void archive_state(Archive& ar, State& m, std::string& rng_text) {
   ar.vec(b.id), ar.vec(b.shape), ar.vec(b.material), ar.vec(b.x), ar.vec(b.v), ar.vec(b.omega);
   ar.vec(b.L), ar.vec(b.q), ar.vec(b.mass), ar.vec(b.inertia), ar.vec(b.force), ar.vec(b.torque);
   ar.vec(m.e.body), ar.vec(m.e.x), ar.vec(m.e.r), ar.vec(m.e_local), ar.vec(m.body_first);
-  ar.vec(m.nl.offset), ar.vec(m.nl.j), ar.vec(m.nl.history), ar.vec(m.nl.ref_x);
+  ar.vec(m.nl.offset), ar.vec(m.nl.j), ar.vec(m.nl.history), ar.vec(m.nl.active), ar.vec(m.nl.ref_x);
   ar.vec(m.plane_history);
   ar.nested(m.mesh_candidates);
   ar.nested(m.mesh_memory);
