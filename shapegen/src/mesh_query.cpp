@@ -51,12 +51,6 @@ double MeshQuery::distance(const Eigen::Vector3d& p) const {
   return std::sqrt(impl_->tree.squared_distance(Point(p.x(), p.y(), p.z())));
 }
 
-double MeshQuery::distance(const Eigen::Vector3d& p, const Eigen::Vector3d& hint) const {
-  const Point q(p.x(), p.y(), p.z());
-  const Point c = impl_->tree.closest_point(q, Point(hint.x(), hint.y(), hint.z()));
-  return std::sqrt(CGAL::squared_distance(q, c));
-}
-
 std::vector<double> MeshQuery::z_crossings(double x, double y) const {
   std::vector<double> z;
   // Golden-ratio offsets: a line through an edge or vertex (double hit) is moved slightly.

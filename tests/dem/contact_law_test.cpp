@@ -35,6 +35,7 @@ TEST(ContactLaw, HertzForceAndFirstTouch) {
   ContactKinematics k{{0, 0, 1}, 1e-6, 2e-4, 1e-6, Eigen::Vector3d::Zero()};
   const auto c = evaluate_contact(p, k, 1e-7, h);
   EXPECT_NEAR(c.force.z(), 4.0 / 3.0 * p.E_star * std::sqrt(2e-4) * std::pow(1e-6, 1.5), 1e-15);
+  EXPECT_NEAR(hertz_force(p.E_star, 2e-4, 1e-6), c.force.z(), 1e-15);
   k.delta = 0.0;
   EXPECT_FALSE(evaluate_contact(p, k, 1e-7, h).active);
   k.delta = 1e-15;

@@ -134,6 +134,28 @@ TEST(Engine, RemovalKeepsTheOthersAndTheirContacts) {
   EXPECT_EQ(sim.contact_count(), 2u);
 }
 
+TEST(Engine, WallMotionAndParticlesAddedMidRun) {
+  Interaction in;
+  Scenario s = base_scenario(in);
+  s.gravity = {0, 0, -9.81};
+  Wall w = plane_wall({0, 0, 0}, {0, 0, 1});
+  w.motion.kind = Motion::Kind::vibrate;
+  w.motion.amplitude = 2e-3;
+  w.motion.frequency = 8;
+  w.motion.axis = {0, 0, 1};
+  w.motion.start = 0.01;
+  s.walls.push_back(w);
+  Simulation sim(std::move(s));
+  sim.run_until(0.04);
+  const double t = sim.time();
+  EXPECT_NEAR(sim.wall_displacement(0).z(), 2e-3 * std::sin(2 * std::numbers::pi * 8 * (t - 0.01)), 1e-12);
+  EXPECT_EQ(sim.wall_displacement(0).head<2>().norm(), 0.0);
+  const int i = sim.add_particle(ball({0, 0, 0.05}));
+  EXPECT_EQ(sim.bodies().size(), 1u);
+  sim.run_until(t + 0.02);
+  EXPECT_NEAR(sim.bodies().v[i].z(), -9.81 * 0.02, 1e-3);  // free fall after insertion
+}
+
 TEST(Engine, BlowUpIsReportedWithItsLikelyCause) {
   Interaction in;
   Scenario s = base_scenario(in);

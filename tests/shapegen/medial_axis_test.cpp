@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "pb/shapegen/mass_properties.hpp"
+#include "pb/shapegen/solid_grid.hpp"
 #include "pb/shapegen/synthetic_grains.hpp"
 
 namespace {
@@ -55,6 +57,15 @@ TEST(MedialAxis, CapsulePolesLieOnItsSegment) {
   }
   EXPECT_LT(off, static_cast<int>(0.01 * balls.size())) << off << " of " << balls.size() << " off the segment";
   EXPECT_LT(worst_radius, R * 1.001);  // never larger than the inscribed ball
+}
+
+TEST(SolidGrid, VoxelVolumeMatchesTheMesh) {
+  for (const char* kind : {"peanut", "bumpy", "ellipsoid"}) {
+    const TriMesh g = make_test_grain(kind, 20000);
+    MeshQuery q(g);
+    const SolidGrid grid = voxelize(q, 96, 0.1, 2);
+    EXPECT_NEAR(grid.solid_volume() / mesh_mass_properties(g).volume, 1.0, 0.01) << kind;
+  }
 }
 
 TEST(MedialAxis, CandidatesAreInsideAndSortedBySize) {

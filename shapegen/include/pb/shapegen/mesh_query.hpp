@@ -17,8 +17,6 @@ class MeshQuery {
 
   /// Unsigned distance [m] from p to the surface.
   double distance(const Eigen::Vector3d& p) const;
-  /// Same, faster when `hint` is a surface point already near the closest one.
-  double distance(const Eigen::Vector3d& p, const Eigen::Vector3d& hint) const;
   /// Point membership by ray parity (ray along +z).
   bool inside(const Eigen::Vector3d& p) const;
   /// Distance, negative inside.
