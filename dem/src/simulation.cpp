@@ -7,9 +7,11 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <cstring>
+#include <numbers>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -464,11 +466,6 @@ struct Simulation::Impl {
     b.omega[i] = omega_of(i, b.q[i]);
   }
 
-  void kick(double h) {
-#pragma omp parallel for schedule(static) if (b.size() > kParallelMin)
-    for (int i = 0; i < static_cast<int>(b.size()); ++i) kick_body(i, h);
-  }
-
   /// First half kick and drift in one pass over the bodies (x, q and element positions at
   /// t + dt). Throws if a body's state is no longer finite.
   void kick_and_drift() {
@@ -587,6 +584,48 @@ struct Simulation::Impl {
   }
 
   // ---- the step ----------------------------------------------------------------------
+  // Energy-surge check, every step: kinetic energy may not grow by more than kSurgeFactor
+  // over its value kSurgeWindow steps earlier, unless it stays below the run's natural
+  // scale M (|g| 10 r_max + v²) (v: the largest prescribed body or wall speed).
+  static constexpr int kSurgeWindow = 16;
+  static constexpr double kSurgeFactor = 1e3;
+  std::array<double, kSurgeWindow> kinetic_history{};
+  double kinetic_now = 0.0;  // summed by the final half kick
+
+  double energy_scale() const {
+    double m = 0.0, v2 = 0.0, rmax = 0.0;
+    for (double x : b.mass) m += x;
+    for (const auto& sh : sc.shapes) rmax = std::max(rmax, sh.max_radius());
+    for (const auto& p : sc.particles) v2 = std::max(v2, p.velocity.squaredNorm());
+    for (const auto& f : sc.factories) v2 = std::max(v2, f.velocity.squaredNorm());
+    for (const auto& w : sc.walls) {
+      const double vw = w.motion.kind == Motion::Kind::translate ? w.motion.velocity.norm()
+                                                                 : 2 * std::numbers::pi * w.motion.frequency * w.motion.amplitude;
+      v2 = std::max(v2, vw * vw);
+    }
+    return m * (sc.gravity.norm() * 10.0 * rmax + v2);
+  }
+
+  void check_energy_surge() {
+    double& oldest = kinetic_history[step_index % kSurgeWindow];
+    if (kinetic_now > kSurgeFactor * oldest && kinetic_now > kSurgeFactor * energy_scale())
+      throw Error(fmt::format("dem: blow-up at t = {:.6g} s: kinetic energy jumped from {:.3g} J to {:.3g} J within {} "
+                              "steps; the time step {:.3g} s is probably too large for the stiffness",
+                              t, oldest, kinetic_now, kSurgeWindow, dt));
+    oldest = kinetic_now;
+  }
+
+  /// Final half kick, summing the kinetic energy on the way.
+  void kick_and_measure(double h) {
+    double k = 0.0;
+#pragma omp parallel for schedule(static) if (b.size() > kParallelMin) reduction(+ : k)
+    for (int i = 0; i < static_cast<int>(b.size()); ++i) {
+      kick_body(i, h);
+      k += 0.5 * b.mass[i] * b.v[i].squaredNorm() + 0.5 * b.omega[i].dot(b.L[i]);
+    }
+    kinetic_now = k;
+  }
+
   void step() {
     kick_and_drift();
     t += dt;
@@ -595,8 +634,9 @@ struct Simulation::Impl {
     run_factories();
     if (needs_rebuild()) rebuild();
     compute_forces();
-    kick(0.5 * dt);
+    kick_and_measure(0.5 * dt);
     ++stats.steps;
+    check_energy_surge();
   }
 };
 

@@ -156,6 +156,28 @@ TEST(Engine, WallMotionAndParticlesAddedMidRun) {
   EXPECT_NEAR(sim.bodies().v[i].z(), -9.81 * 0.02, 1e-3);  // free fall after insertion
 }
 
+TEST(Engine, EnergySurgeIsABlowUp) {
+  Interaction in;
+  in.restitution = 0.9;
+  Scenario s = base_scenario(in);
+  s.max_overlap = 1e9;   // only the energy check can see it
+  s.time_step = 5e-5;    // ~1/10 of this contact's duration would be needed
+  s.particles.push_back(ball({0, 0, 0}, {1, 2, -3}));
+  Wall box;  // a small closed box: every bounce with this step adds energy
+  box.kind = Wall::Kind::box;
+  box.min = Eigen::Vector3d::Constant(-1.5e-3);
+  box.max = Eigen::Vector3d::Constant(1.5e-3);
+  box.material = 1;
+  s.walls.push_back(box);
+  Simulation sim(std::move(s));
+  try {
+    sim.run_until(0.5);
+    FAIL() << "expected a blow-up error";
+  } catch (const pb::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("kinetic energy jumped"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Engine, BlowUpIsReportedWithItsLikelyCause) {
   Interaction in;
   Scenario s = base_scenario(in);
