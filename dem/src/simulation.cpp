@@ -78,10 +78,12 @@ struct Simulation::Impl {
   NeighbourList nl;
   double skin = 0.0, reach = 0.0;
   std::vector<ContactHistory> plane_history;              // element × plane
+  std::vector<std::uint8_t> plane_active;                 // element × plane: history in use
   std::vector<std::vector<int>> mesh_candidates;          // element → (mesh << 24 | tri) keys; see below
   std::vector<std::vector<MeshContactMemory>> mesh_memory;
   std::vector<Eigen::Vector3d> mesh_ref_disp;
   bool rebuild_needed = true;
+  bool bodies_changed = false;  // bodies added/removed since the last drift
   std::vector<int> pending_new_to_old;
 
   std::vector<FactoryState> factories;
@@ -156,10 +158,12 @@ struct Simulation::Impl {
       e.r.push_back(s.spheres[k].radius);
       e_local.push_back(k);
       plane_history.insert(plane_history.end(), planes.size(), ContactHistory{});
+      plane_active.insert(plane_active.end(), planes.size(), 0);
       mesh_memory.emplace_back();
       mesh_candidates.emplace_back();
     }
     rebuild_needed = true;
+    bodies_changed = true;
     return static_cast<int>(b.size()) - 1;
   }
 
@@ -196,6 +200,7 @@ struct Simulation::Impl {
     compact(e.r, keep_elem);
     compact(e_local, keep_elem);
     compact(plane_history, keep_elem, planes.size());
+    compact(plane_active, keep_elem, planes.size());
     compact(mesh_memory, keep_elem);
     compact(mesh_candidates, keep_elem);
     for (auto& body : e.body) body = new_body[body];
@@ -205,6 +210,7 @@ struct Simulation::Impl {
     }
     pending_new_to_old = std::move(new_to_old);
     rebuild_needed = true;
+    bodies_changed = true;
   }
 
   // ---- neighbours --------------------------------------------------------------------
@@ -254,14 +260,16 @@ struct Simulation::Impl {
   // strongly damped impacts by several per cent).
   std::vector<Eigen::Vector3d> v_eval, w_eval;
 
+  void predict_velocity(int i) {
+    v_eval[i] = b.v[i] + b.force[i] * (0.5 * dt / b.mass[i]);
+    w_eval[i] = omega_of(i, b.q[i], b.L[i] + 0.5 * dt * b.torque[i]);
+  }
+
   void predict_velocities() {
     v_eval.resize(b.size());
     w_eval.resize(b.size());
 #pragma omp parallel for schedule(static) if (b.size() > kParallelMin)
-    for (int i = 0; i < static_cast<int>(b.size()); ++i) {
-      v_eval[i] = b.v[i] + b.force[i] * (0.5 * dt / b.mass[i]);
-      w_eval[i] = omega_of(i, b.q[i], b.L[i] + 0.5 * dt * b.torque[i]);
-    }
+    for (int i = 0; i < static_cast<int>(b.size()); ++i) predict_velocity(i);
   }
 
   Eigen::Vector3d point_velocity(int body, const Eigen::Vector3d& p) const {
@@ -298,8 +306,9 @@ struct Simulation::Impl {
 
   std::vector<Eigen::Vector3d> plane_origin, plane_velocity;  // this step's wall positions
 
-  void compute_forces() {
-    predict_velocities();
+  /// `predicted`: v_eval/w_eval are already set (by kick_and_drift).
+  void compute_forces(bool predicted = false) {
+    if (!predicted) predict_velocities();
     plane_origin.resize(planes.size());
     plane_velocity.resize(planes.size());
     for (std::size_t p = 0; p < planes.size(); ++p) {
@@ -361,8 +370,6 @@ struct Simulation::Impl {
         // element–plane
         for (std::size_t p = 0; p < planes.size(); ++p) {
           const auto& pw = planes[p];
-          const Wall& wall = sc.walls[pw.wall];
-          const PairLaw& law = sc.materials.law(mi, wall.material);
           const Eigen::Vector3d rel = e.x[i] - plane_origin[p];
           Eigen::Vector3d normal = pw.normal;
           double dist = rel.dot(pw.normal);
@@ -373,15 +380,22 @@ struct Simulation::Impl {
             normal = rho > 0.0 ? Eigen::Vector3d(-radial / rho) : Eigen::Vector3d::UnitX();
           }
           const double delta = e.r[i] - dist;
-          ContactHistory& h = plane_history[i * planes.size() + p];
-          if (delta <= 0.0 && !h.bonded) {
-            if (h.xi.x() != 0.0 || h.xi.y() != 0.0 || h.xi.z() != 0.0) h.xi.setZero();
-            continue;
+          const std::size_t slot = i * planes.size() + p;
+          if (delta <= 0.0) {  // apart: touch the history only if it is in use
+            if (!plane_active[slot]) continue;
+            if (!plane_history[slot].bonded) {
+              plane_history[slot] = ContactHistory{};
+              plane_active[slot] = 0;
+              continue;
+            }
           }
+          ContactHistory& h = plane_history[slot];
+          const PairLaw& law = sc.materials.law(mi, sc.walls[pw.wall].material);
           ContactKinematics kin{normal, delta, e.r[i], b.mass[bi], Eigen::Vector3d::Zero()};
           const Eigen::Vector3d xc = e.x[i] - (e.r[i] - 0.5 * delta) * kin.n;
           kin.v_rel = point_velocity(bi, xc) - plane_velocity[p];
           const ContactResult c = evaluate_contact(law, kin, dt, h);
+          plane_active[slot] = c.active || h.bonded;
           if (!c.active) continue;
           ++n_contacts;
           worst = std::max(worst, delta / e.r[i]);
@@ -469,7 +483,10 @@ struct Simulation::Impl {
   /// First half kick and drift in one pass over the bodies (x, q and element positions at
   /// t + dt). Throws if a body's state is no longer finite.
   void kick_and_drift() {
+    bodies_changed = false;
     long bad = -1;
+    v_eval.resize(b.size());
+    w_eval.resize(b.size());
 #pragma omp parallel for schedule(static) if (b.size() > kParallelMin) reduction(max : bad)
     for (int i = 0; i < static_cast<int>(b.size()); ++i) {
       kick_body(i, 0.5 * dt);
@@ -482,6 +499,7 @@ struct Simulation::Impl {
         b.q[i].coeffs() += (w * b.q[i]).coeffs();
         b.q[i].normalize();
         e.x[body_first[i]] = b.x[i];
+        predict_velocity(i);
         continue;
       }
       // Midpoint rule: orientation at t + dt/2 gives ω for the full rotation.
@@ -493,6 +511,7 @@ struct Simulation::Impl {
       const auto& s = sc.shapes[b.shape[i]];
       for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k)
         e.x[body_first[i] + k] = b.x[i] + R * s.spheres[k].centre;
+      predict_velocity(i);
     }
     if (bad >= 0)
       throw Error(fmt::format("dem: blow-up at t = {:.6g} s: body {} has a non-finite position or velocity; "
@@ -633,7 +652,8 @@ struct Simulation::Impl {
     remove_escaped();
     run_factories();
     if (needs_rebuild()) rebuild();
-    compute_forces();
+    // Bodies inserted or removed this step invalidate the velocities predicted in the drift.
+    compute_forces(/*predicted=*/!bodies_changed);
     kick_and_measure(0.5 * dt);
     ++stats.steps;
     check_energy_surge();
@@ -766,6 +786,7 @@ void archive_state(Archive& ar, State& m, std::string& rng_text) {
   ar.vec(m.e.body), ar.vec(m.e.x), ar.vec(m.e.r), ar.vec(m.e_local), ar.vec(m.body_first);
   ar.vec(m.nl.offset), ar.vec(m.nl.j), ar.vec(m.nl.history), ar.vec(m.nl.active), ar.vec(m.nl.ref_x);
   ar.vec(m.plane_history);
+  ar.vec(m.plane_active);
   ar.nested(m.mesh_candidates);
   ar.nested(m.mesh_memory);
   ar.vec(m.mesh_ref_disp);
