@@ -304,7 +304,8 @@ struct Simulation::Impl {
     }
   }
 
-  std::vector<Eigen::Vector3d> plane_origin, plane_velocity;  // this step's wall positions
+  // This step's wall positions and velocities, computed once per step, not per element.
+  std::vector<Eigen::Vector3d> plane_origin, plane_velocity, mesh_disp, mesh_velocity;
 
   /// `predicted`: v_eval/w_eval are already set (by kick_and_drift).
   void compute_forces(bool predicted = false) {
@@ -315,6 +316,13 @@ struct Simulation::Impl {
       const Motion& mo = sc.walls[planes[p].wall].motion;
       plane_origin[p] = planes[p].point + mo.displacement(t);
       plane_velocity[p] = mo.velocity_at(t);
+    }
+    mesh_disp.resize(meshes.size());
+    mesh_velocity.resize(meshes.size());
+    for (std::size_t m = 0; m < meshes.size(); ++m) {
+      const Motion& mo = sc.walls[meshes[m].wall].motion;
+      mesh_disp[m] = mo.displacement(t);
+      mesh_velocity[m] = mo.velocity_at(t);
     }
     const int threads = e.size() > kParallelMin ? omp_get_max_threads() : 1;
     tf.resize(threads);
@@ -406,7 +414,7 @@ struct Simulation::Impl {
           memory.clear();
           for (std::size_t m = 0; m < meshes.size(); ++m) {
             const Wall& wall = sc.walls[meshes[m].wall];
-            const Eigen::Vector3d p = e.x[i] - wall.motion.displacement(t);
+            const Eigen::Vector3d p = e.x[i] - mesh_disp[m];
             touches.clear();
             for (int key : mesh_candidates[i]) {
               if (static_cast<std::size_t>(key >> 24) != m) continue;
@@ -430,7 +438,7 @@ struct Simulation::Impl {
               kin.R_eff = e.r[i];
               kin.m_eff = b.mass[bi];
               const Eigen::Vector3d xc = e.x[i] - (e.r[i] - 0.5 * delta) * kin.n;
-              kin.v_rel = point_velocity(bi, xc) - wall.motion.velocity_at(t);
+              kin.v_rel = point_velocity(bi, xc) - mesh_velocity[m];
               const ContactResult c = evaluate_contact(law, kin, dt, h);
               if (!c.active) continue;
               memory.push_back({key, h});
@@ -634,13 +642,18 @@ struct Simulation::Impl {
     oldest = kinetic_now;
   }
 
+  /// Translational + rotational kinetic energy of body i [J].
+  double body_kinetic_energy(std::size_t i) const {
+    return 0.5 * b.mass[i] * b.v[i].squaredNorm() + 0.5 * b.omega[i].dot(b.L[i]);
+  }
+
   /// Final half kick, summing the kinetic energy on the way.
   void kick_and_measure(double h) {
     double k = 0.0;
 #pragma omp parallel for schedule(static) if (b.size() > kParallelMin) reduction(+ : k)
     for (int i = 0; i < static_cast<int>(b.size()); ++i) {
       kick_body(i, h);
-      k += 0.5 * b.mass[i] * b.v[i].squaredNorm() + 0.5 * b.omega[i].dot(b.L[i]);
+      k += body_kinetic_energy(i);
     }
     kinetic_now = k;
   }
@@ -699,7 +712,7 @@ int Simulation::add_particle(const Particle& p) {
 double Simulation::kinetic_energy() const {
   const auto& b = impl_->b;
   double k = 0.0;
-  for (std::size_t i = 0; i < b.size(); ++i) k += 0.5 * b.mass[i] * b.v[i].squaredNorm() + 0.5 * b.omega[i].dot(b.L[i]);
+  for (std::size_t i = 0; i < b.size(); ++i) k += impl_->body_kinetic_energy(i);
   return k;
 }
 

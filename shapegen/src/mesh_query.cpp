@@ -88,9 +88,4 @@ bool MeshQuery::inside(const Eigen::Vector3d& p) const {
   return (std::distance(above, z.end()) % 2) == 1;
 }
 
-double MeshQuery::signed_distance(const Eigen::Vector3d& p) const {
-  const double d = distance(p);
-  return inside(p) ? -d : d;
-}
-
 }  // namespace pb::shapegen

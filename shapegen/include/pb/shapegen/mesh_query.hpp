@@ -19,8 +19,6 @@ class MeshQuery {
   double distance(const Eigen::Vector3d& p) const;
   /// Point membership by ray parity (ray along +z).
   bool inside(const Eigen::Vector3d& p) const;
-  /// Distance, negative inside.
-  double signed_distance(const Eigen::Vector3d& p) const;
   /// Sorted heights where the vertical line through (x, y) crosses the surface. An even
   /// count is guaranteed: lines through edges/vertices are nudged by a tiny amount.
   std::vector<double> z_crossings(double x, double y) const;
