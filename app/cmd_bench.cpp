@@ -17,6 +17,8 @@
 #include <random>
 
 #include "pb/dem/simulation.hpp"
+#include "pb/imaging/image_analysis.hpp"
+#include "pb/imaging/render.hpp"
 
 namespace pb::app {
 namespace {
@@ -125,6 +127,57 @@ int bench_shape(int triangles, const std::vector<int>& ns, const std::string& js
   return 0;
 }
 
+/// Random element spheres of two materials filling a 191 × 16 × 200 mm heap box.
+imaging::SphereTable random_heap_spheres(long n) {
+  imaging::SphereTable t;
+  t.materials = {"BP", "TAED"};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> ux(0, 0.191), uy(0, 0.016), uz(0, 0.2), ur(0.2e-3, 0.5e-3);
+  for (long i = 0; i < n; ++i)
+    t.spheres.push_back({i, static_cast<int>(i % 2), Eigen::Vector3d(ux(rng), uy(rng), uz(rng)), ur(rng)});
+  return t;
+}
+
+int bench_render(long spheres, int width, int height, int analyse_side, const std::string& json_out) {
+  using namespace pb::imaging;
+  const SphereTable table = random_heap_spheres(spheres);
+  auto seconds_since = [](auto t0) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  RenderOptions o;
+  o.width = width;
+  o.height = height;
+  o.colours = {{"BP", {242, 242, 242}}, {"TAED", {31, 79, 209}}};
+  nlohmann::json rows = nlohmann::json::array();
+  fmt::print("{:<28} {:>10} {:>12} {:>10}\n", "case", "spheres", "image", "seconds");
+  for (auto mode : {RenderMode::id, RenderMode::shaded}) {
+    o.mode = mode;
+    const auto t0 = std::chrono::steady_clock::now();
+    const RenderResult r = render_spheres(table, o);
+    const double sec = seconds_since(t0);
+    const std::string name = mode == RenderMode::id ? "render id" : "render shaded";
+    fmt::print("{:<28} {:>10} {:>5}x{:<6} {:>10.2f}   (GL {:.2f} s)\n", name, r.spheres_drawn, width, height, sec, r.gl_seconds);
+    rows.push_back({{"case", name}, {"spheres", r.spheres_drawn}, {"width", width}, {"height", height}, {"seconds", sec},
+                    {"gl_seconds", r.gl_seconds}});
+  }
+  // Analysis of an analyse_side² ID render of the same spheres.
+  o.mode = RenderMode::id;
+  o.width = o.height = analyse_side;
+  const RenderResult big = render_spheres(table, o);
+  ImageAnalysisOptions a;
+  a.classify.materials = o.colours;
+  a.bins.px_per_mm = big.mapping.px_per_m * 1e-3;
+  a.bins.bin_mm = 10;
+  a.particle_mm = {{"*", 0.7}};
+  const auto t0 = std::chrono::steady_clock::now();
+  const ImageAnalysis res = analyse_image(big.image, a);
+  const double sec = seconds_since(t0);
+  fmt::print("{:<28} {:>10} {:>5}x{:<6} {:>10.2f}   ({} bins used)\n", "image analyse (10 mm bins)", "", analyse_side,
+             analyse_side, sec, res.report["bins_used"].get<long>());
+  rows.push_back({{"case", "image analyse"}, {"width", analyse_side}, {"height", analyse_side}, {"seconds", sec},
+                  {"bins_used", res.report["bins_used"]}});
+  if (!json_out.empty()) write_file_atomic(json_out, rows.dump(2) + "\n");
+  return 0;
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app, Action& action) {
@@ -156,6 +209,21 @@ void add_bench_command(CLI::App& app, Action& action) {
   pour->add_option("--settle", p->settle, "Simulated settling time before timing [s]")->capture_default_str();
   pour->add_option("--steps", p->steps, "Timed steps")->capture_default_str();
   pour->add_option("--threads", p->threads, "Thread counts to time, comma separated")->delimiter(',')->capture_default_str();
+  struct RenderArgs {
+    long spheres = 1000000;
+    int width = 1920, height = 1080, analyse = 4000;
+    std::string json;
+  };
+  auto r = std::make_shared<RenderArgs>();
+  auto* render = bench->add_subcommand("render", "Time off-screen rendering (id and shaded) and the pixel-bin analysis");
+  render->add_option("--spheres", r->spheres, "Random spheres in a 191x16x200 mm box")->capture_default_str();
+  render->add_option("--width", r->width, "Render width [px]")->check(CLI::Range(1, 16384))->capture_default_str();
+  render->add_option("--height", r->height, "Render height [px]")->check(CLI::Range(1, 16384))->capture_default_str();
+  render->add_option("--analyse-size", r->analyse, "Side of the square image analysed [px]")
+      ->check(CLI::Range(16, 16384))->capture_default_str();
+  render->add_option("--json", r->json, "Write the rows as JSON");
+  render->callback([&action, r] { action = [r] { return bench_render(r->spheres, r->width, r->height, r->analyse, r->json); }; });
+
   pour->callback([&action, p] {
     action = [p] {
       return p->clumps > 0 ? bench_pour(p->clumps, true, p->settle, p->steps, p->threads)

@@ -12,5 +12,7 @@ void add_shape_command(CLI::App& app, Action& action);
 void add_grain_command(CLI::App& app, Action& action);
 void add_bench_command(CLI::App& app, Action& action);
 void add_dem_command(CLI::App& app, Action& action);
+void add_render_command(CLI::App& app, Action& action);
+void add_image_command(CLI::App& app, Action& action);
 
 }  // namespace pb::app

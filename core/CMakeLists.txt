@@ -6,7 +6,8 @@ add_library(pb_core STATIC
   src/log.cpp
   src/tri_mesh.cpp
   src/mesh_file.cpp
-  src/mass_properties.cpp)
+  src/mass_properties.cpp
+  src/csv.cpp)
 target_include_directories(pb_core PUBLIC include)
 target_link_libraries(pb_core PUBLIC fmt::fmt Eigen3::Eigen
   PRIVATE pb_warnings assimp::assimp OpenMP::OpenMP_CXX)

@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config
   libcgal-dev libassimp-dev libeigen3-dev libnlopt-cxx-dev libosmesa6-dev libvtk9-dev
-  libgtest-dev libgmock-dev libtbb-dev libpng-dev
+  libgtest-dev libgmock-dev libtbb-dev libpng-dev libstb-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libfmt-dev)
 missing=()
 for p in "${packages[@]}"; do

@@ -18,5 +18,8 @@ echo
 echo "== demo: a DEM run — beads and clumps dropped into a box on a vibrating plate =="
 ./build/app/powderbench dem run data/examples/drop_and_roll.yaml -o demo/drop_out --no-progress
 echo
+echo "== demo: an off-screen picture of the final state (OSMesa) =="
+./build/app/powderbench render demo/drop_out/spheres_final.csv --px-per-mm 40 --mode shaded -o demo/drop_out/final.png
+echo
 echo "Outputs are in demo/: open demo/peanut.clump.vtp (Glyph: Sphere, scale by 'diameter') or"
 echo "demo/drop_out/spheres.pvd (Glyph: Sphere, scale by 'radius', factor 2) in ParaView."

@@ -27,3 +27,13 @@ target_link_libraries(pb_dem_tests PRIVATE pb_dem pb_core GTest::gtest_main pb_w
 add_dependencies(pb_dem_tests powderbench)
 target_compile_definitions(pb_dem_tests PRIVATE PB_CLI="$<TARGET_FILE:powderbench>")
 gtest_discover_tests(pb_dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+add_executable(pb_imaging_tests
+  imaging/pixel_analysis_test.cpp
+  imaging/bins3d_test.cpp
+  imaging/render_test.cpp)
+target_include_directories(pb_imaging_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pb_imaging_tests PRIVATE pb_imaging pb_core GTest::gtest_main pb_warnings fmt::fmt)
+add_dependencies(pb_imaging_tests powderbench)
+target_compile_definitions(pb_imaging_tests PRIVATE PB_CLI="$<TARGET_FILE:powderbench>")
+gtest_discover_tests(pb_imaging_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

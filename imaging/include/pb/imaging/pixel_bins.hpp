@@ -1,0 +1,76 @@
+#pragma once
+/// Pixel classification (nearest reference colour in CIE Lab) and the square-bin /
+/// rows×columns layouts with per-material pixel counts (thesis §3.4.1).
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pb/imaging/colour.hpp"
+#include "pb/imaging/image.hpp"
+
+namespace pb::imaging {
+
+constexpr std::int16_t kBackground = -1;    ///< matched the background colour or masked out
+constexpr std::int16_t kUnclassified = -2;  ///< powder, but no reference colour within the tolerance
+constexpr std::int16_t kOutside = -3;       ///< outside the region of interest
+
+struct ClassifyOptions {
+  std::vector<PaletteEntry> materials;
+  Rgb background{0, 0, 0};
+  double tolerance = 25;                  ///< largest ΔE*ab to the nearest reference colour
+  std::optional<Image> mask;              ///< black pixels are not powder
+  std::vector<Eigen::Vector2d> roi;       ///< polygon in pixel coordinates; empty = the whole image
+};
+
+/// One label per pixel: a material index or one of the constants above.
+struct ClassMap {
+  int width = 0, height = 0;
+  std::vector<std::int16_t> label;
+  std::vector<long> material_pixels;  ///< per material
+  long background_pixels = 0, unclassified_pixels = 0, outside_pixels = 0;
+};
+
+ClassMap classify_pixels(const Image& image, const ClassifyOptions& options);
+
+/// The indexed image for checking by eye: material reference colours, background,
+/// unclassified in magenta and outside-ROI in dark grey.
+Image indexed_image(const ClassMap& map, const ClassifyOptions& options);
+
+struct BinOptions {
+  double px_per_mm = 0;
+  double bin_mm = 10;                         ///< square bins, tiled from the ROI's top-left pixel
+  std::optional<std::array<int, 2>> grid;     ///< rows × columns over the powder region instead
+  double min_fill = 0.5;                      ///< least powder-pixel fraction of a used bin
+};
+
+struct PixelBin {
+  int row = 0, col = 0;
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< pixel-edge coordinates [x0, x1) × [y0, y1)
+  double nominal_area = 0;                ///< the bin's full area [px²]
+  long powder = 0;                        ///< powder pixels (classified + unclassified)
+  std::vector<long> counts;               ///< per material
+  double fill = 0;                        ///< powder / nominal_area
+  bool used = false;
+  std::string dropped;                    ///< why not used
+};
+
+struct PixelBinGrid {
+  int rows = 0, cols = 0;
+  double bin_px = 0;            ///< square side [px] (0 for a grid layout)
+  std::string layout;           ///< "square 10 mm" or "grid 2x5"
+  std::vector<PixelBin> bins;   ///< row-major
+};
+
+/// Counts pixels per bin. Throws if a square bin is larger than the image (or ROI), or if
+/// there are no powder pixels.
+PixelBinGrid count_pixel_bins(const ClassMap& map, const BinOptions& options);
+
+/// Bin index (row-major in grid.bins) containing continuous pixel point (x, y), or -1.
+int bin_at(const PixelBinGrid& grid, double x, double y);
+
+/// "2x5" → {2, 5}; throws naming the option.
+std::array<int, 2> parse_grid(const std::string& text, const std::string& what);
+
+}  // namespace pb::imaging
