@@ -14,5 +14,6 @@ void add_bench_command(CLI::App& app, Action& action);
 void add_dem_command(CLI::App& app, Action& action);
 void add_render_command(CLI::App& app, Action& action);
 void add_image_command(CLI::App& app, Action& action);
+void add_lab_commands(CLI::App& app, Action& action);
 
 }  // namespace pb::app

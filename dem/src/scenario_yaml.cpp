@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "pb/core/error.hpp"
@@ -140,33 +141,120 @@ int shape_index(const Reader& r, const Scenario& s, const YAML::Node& n, const s
   r.fail(key, fmt::format("unknown shape '{}'", name));
 }
 
-}  // namespace
-
-Scenario load_scenario(const std::filesystem::path& path) {
-  Reader r{path.string(), path.parent_path()};
-  YAML::Node root;
+YAML::Node read_yaml_file(const std::filesystem::path& path) {
   try {
-    root = YAML::LoadFile(path.string());
+    return YAML::LoadFile(path.string());
   } catch (const YAML::BadFile&) {
     throw Error(fmt::format("{}: cannot read the scenario file", path.string()));
   } catch (const YAML::ParserException& e) {
     throw Error(fmt::format("{}: line {}: {}", path.string(), e.mark.line + 1, e.msg));
   }
+}
+
+/// Makes the file paths of an included file's shapes (clump) and walls (mesh) absolute,
+/// so they resolve from the included file's folder.
+void absolutise_paths(YAML::Node root, const std::filesystem::path& dir) {
+  auto fix = [&](YAML::Node n, const char* key) {
+    if (n.IsMap() && n[key] && n[key].IsScalar()) {
+      const std::filesystem::path p(n[key].as<std::string>());
+      if (p.is_relative()) n[key] = (dir / p).lexically_normal().string();
+    }
+  };
+  if (root["shapes"] && root["shapes"].IsMap())
+    for (auto kv : root["shapes"]) fix(kv.second, "clump");
+  if (root["walls"] && root["walls"].IsSequence())
+    for (auto w : root["walls"]) fix(w, "mesh");
+}
+
+/// Reads `path`, merging `include: other.yaml` (recursively, up to 8 deep): the included
+/// file's materials and shapes are added unless redefined here, its interactions come
+/// first (so pairs given here win), and any other key is used when absent here.
+YAML::Node load_with_includes(const std::filesystem::path& path, int depth) {
+  YAML::Node root = read_yaml_file(path);
+  if (!root.IsMap() || !root["include"]) return root;
+  if (depth >= 8) throw Error(fmt::format("{}: include: nested more than 8 deep (a cycle?)", path.string()));
+  if (!root["include"].IsScalar()) throw Error(fmt::format("{}: include: must be a file name", path.string()));
+  std::filesystem::path inc(root["include"].as<std::string>());
+  if (inc.is_relative()) inc = path.parent_path() / inc;
+  YAML::Node base = load_with_includes(inc, depth + 1);
+  if (!base.IsMap()) throw Error(fmt::format("{}: must be a mapping of keys (included from {})", inc.string(), path.string()));
+  absolutise_paths(base, inc.parent_path());
+  YAML::Node out(YAML::NodeType::Map);
+  for (const auto& kv : base) {
+    const auto k = kv.first.as<std::string>();
+    if ((k == "materials" || k == "shapes") && root[k] && root[k].IsMap() && kv.second.IsMap()) {
+      YAML::Node merged(YAML::NodeType::Map);
+      for (const auto& e : kv.second)
+        if (!root[k][e.first.as<std::string>()]) merged[e.first] = e.second;
+      for (const auto& e : root[k]) merged[e.first] = e.second;
+      out[k] = merged;
+    } else if (k == "interactions" && root[k] && root[k].IsSequence() && kv.second.IsSequence()) {
+      YAML::Node list(YAML::NodeType::Sequence);
+      for (const auto& e : kv.second) list.push_back(e);
+      for (const auto& e : root[k]) list.push_back(e);
+      out[k] = list;
+    } else {
+      out[k] = root[k] ? root[k] : kv.second;
+    }
+  }
+  for (const auto& kv : root) {
+    const auto k = kv.first.as<std::string>();
+    if (k != "include" && !out[k]) out[k] = kv.second;
+  }
+  return out;
+}
+
+/// YAML → JSON (numbers, booleans and null recognised in plain scalars).
+nlohmann::json to_json(const YAML::Node& n) {
+  if (n.IsMap()) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& kv : n) j[kv.first.as<std::string>()] = to_json(kv.second);
+    return j;
+  }
+  if (n.IsSequence()) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& e : n) j.push_back(to_json(e));
+    return j;
+  }
+  if (!n.IsScalar() || n.IsNull()) return nullptr;
+  const std::string& text = n.Scalar();
+  if (n.Tag() != "!") {  // plain (unquoted) scalar
+    if (text == "true" || text == "True") return true;
+    if (text == "false" || text == "False") return false;
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(text, &used);
+      if (used == text.size()) return v;
+    } catch (const std::exception&) {
+    }
+  }
+  return text;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::filesystem::path& path) { return load_scenario(path, "", nullptr); }
+
+Scenario load_scenario(const std::filesystem::path& path, const std::string& section, std::string* section_json) {
+  Reader r{path.string(), path.parent_path()};
+  YAML::Node root = load_with_includes(path, 0);
   Scenario s;
   s.source = path;
   if (!root.IsMap()) r.fail("(top level)", "must be a mapping of keys");
   r.allow(root, "", {"seed", "gravity", "time_step", "duration", "materials", "interactions", "shapes",
-                     "particles", "factories", "walls", "output", "domain", "max_overlap"});
+                     "particles", "factories", "walls", "output", "domain", "max_overlap",
+                     section.empty() ? "duration" : section.c_str()});
+  if (section_json) *section_json = root[section] ? to_json(root[section]).dump() : std::string("{}");
   if (root["seed"]) s.seed = static_cast<unsigned long>(r.integer(root["seed"], "seed"));
   s.gravity = r.vec3_or(root, "gravity", "", s.gravity);
-  const auto ts = r.need(root, "time_step", "");
+  const auto ts = section.empty() || root["time_step"] ? r.need(root, "time_step", "") : YAML::Load("{rayleigh_fraction: 0.2}");
   if (ts.IsMap()) {
     r.allow(ts, "time_step", {"rayleigh_fraction"});
     s.rayleigh_fraction = r.number(r.need(ts, "rayleigh_fraction", "time_step"), "time_step.rayleigh_fraction");
   } else {
     s.time_step = r.number(ts, "time_step");
   }
-  s.duration = r.number(r.need(root, "duration", ""), "duration");
+  s.duration = section.empty() || root["duration"] ? r.number(r.need(root, "duration", ""), "duration") : 1e9;
   if (root["max_overlap"]) s.max_overlap = r.number(root["max_overlap"], "max_overlap");
 
   const auto mats = r.need(root, "materials", "");

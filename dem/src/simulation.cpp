@@ -700,6 +700,23 @@ const BodyState& Simulation::bodies() const { return impl_->b; }
 const ElementState& Simulation::elements() const { return impl_->e; }
 const RunStats& Simulation::stats() const { return impl_->stats; }
 std::size_t Simulation::contact_count() const { return impl_->contacts; }
+
+bool Simulation::factories_done() const {
+  const auto& sc = impl_->sc;
+  for (std::size_t f = 0; f < sc.factories.size(); ++f) {
+    const Factory& fd = sc.factories[f];
+    const auto& st = impl_->factories[f];
+    if (fd.count_mode()) {
+      if (st.inserted < fd.count) return false;
+    } else {
+      const double body_mass = sc.materials.material(fd.material).density * sc.shapes[fd.shape].volume;
+      if (st.mass + body_mass <= fd.total_mass * (1 + 1e-9)) return false;
+    }
+  }
+  return true;
+}
+
+double Simulation::factory_mass(int f) const { return impl_->factories.at(f).mass; }
 Eigen::Vector3d Simulation::wall_displacement(int w) const { return impl_->sc.walls[w].motion.displacement(impl_->t); }
 
 int Simulation::add_particle(const Particle& p) {

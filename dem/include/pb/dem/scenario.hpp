@@ -106,6 +106,14 @@ double resolve_time_step(const Scenario& s);
 
 /// Reads a YAML (or JSON) scenario; relative file paths are resolved from its folder.
 /// Unknown keys, wrong types, missing materials/pairs: pb::Error naming the key and file.
+/// A file may start from another with `include: other.yaml` (materials, shapes and
+/// interactions are merged; see docs/dem.md).
 Scenario load_scenario(const std::filesystem::path& path);
+
+/// For lab tests: as above, and the top-level mapping `section` (e.g. "heap") is allowed
+/// and returned as JSON text in *section_json ("{}" if absent); `duration` and
+/// `time_step` become optional (default: 1e9 s, the lab test stops itself, and 20 % of the
+/// Rayleigh time).
+Scenario load_scenario(const std::filesystem::path& path, const std::string& section, std::string* section_json);
 
 }  // namespace pb::dem

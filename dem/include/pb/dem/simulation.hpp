@@ -68,6 +68,11 @@ class Simulation {
   Eigen::Vector3d angular_momentum() const;
   /// Number of active sphere–sphere and sphere–wall contacts after the last step.
   std::size_t contact_count() const;
+  /// True once every factory has inserted all it will (count reached, or no further body
+  /// fits under total_mass).
+  bool factories_done() const;
+  /// Mass inserted so far by factory f [kg].
+  double factory_mass(int f) const;
   /// Current displacement of wall w from its rest position.
   Eigen::Vector3d wall_displacement(int w) const;
   /// Adds a body now (used by tests and lab tests); returns its index.

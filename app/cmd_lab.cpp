@@ -1,0 +1,109 @@
+// powderbench heap|pack|drop|discharge|vibrate CONFIG — the virtual lab tests; and
+// powderbench geometry — the heap box and funnel as STL.
+#include <fmt/format.h>
+#include <omp.h>
+
+#include "cli_values.hpp"
+#include "commands.hpp"
+#include "pb/core/error.hpp"
+#include "pb/core/log.hpp"
+#include "pb/core/mesh_file.hpp"
+#include "pb/dem/lab/lab_geometry.hpp"
+#include "pb/dem/lab/lab_tests.hpp"
+
+namespace pb::app {
+namespace {
+
+const char* describe(const std::string& kind) {
+  if (kind == "heap")
+    return "Pour through the funnel into the thin Perspex box; angle of repose (study method: 10-90 % of each slope; "
+           "and a line fit with R²), heap height, mass, bulk density, funnel discharge time, outlet mass fractions";
+  if (kind == "pack") return "Pour into a cylinder; bulk density and solid fraction in a core region and over the filled volume";
+  if (kind == "drop") return "Drop one particle on a plate; measured restitution (rebound/impact speed) and rebound height";
+  if (kind == "discharge") return "Fill the funnel behind a gate, open it; discharge time and mass flow rate";
+  return "Continue from a heap state with sinusoidal vibration of the box; snapshots at given times";
+}
+
+}  // namespace
+
+void add_lab_commands(CLI::App& app, Action& action) {
+  for (const auto& kind : dem::lab::lab_test_names()) {
+    struct Args {
+      std::string config, out;
+      int replicates = 1, threads = 0;
+      long seed_offset = 0;
+      bool no_progress = false;
+    };
+    auto a = std::make_shared<Args>();
+    auto* cmd = app.add_subcommand(kind, std::string(describe(kind)) + ". Writes " + kind +
+                                             ".json and the final DEM state (CSV, VTK) in the output folder; config keys: "
+                                             "docs/validation.md");
+    cmd->add_option("config", a->config, "Lab config (a scenario file with a '" + kind + ":' section)")->required();
+    cmd->add_option("-o,--out", a->out, "Output folder (default: <config stem>_" + kind + ")");
+    cmd->add_option("--replicates", a->replicates, "Run K seeds (seed, seed+1, …): mean ± std of every number")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    cmd->add_option("--seed-offset", a->seed_offset, "Added to the config's seed")->capture_default_str();
+    cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(0, 1024));
+    cmd->add_flag("--no-progress", a->no_progress, "No progress line");
+    cmd->callback([&action, a, kind] {
+      action = [a, kind] {
+        if (a->threads > 0) omp_set_num_threads(a->threads);
+        dem::lab::LabOptions o;
+        o.out_dir = a->out.empty() ? std::filesystem::path(a->config).stem().string() + "_" + kind : a->out;
+        o.progress = !a->no_progress;
+        o.replicates = a->replicates;
+        o.seed_offset = a->seed_offset;
+        const auto r = dem::lab::run_lab_test(kind, a->config, o);
+        if (a->replicates > 1) {
+          log::info("{}: {} replicates; summary in {}", kind, a->replicates, (o.out_dir / (kind + "_replicates.json")).string());
+          for (const char* key : {"angle_of_repose_deg", "bulk_density", "bulk_density_core", "restitution",
+                                  "discharge_time", "mass_flow_rate"})
+            if (r["mean"].contains(key))
+              log::info("  {:<22} {:.4g} ± {:.2g}", key, r["mean"][key].get<double>(), r["std"][key].get<double>());
+        }
+        return 0;
+      };
+    });
+  }
+
+  struct GeoArgs {
+    std::string out = "geometry";
+    double outlet_mm = 10, top_mm = 75, half_angle = 30, stem_mm = 20, outlet_height_mm = 200;
+    double width_mm = 191, depth_mm = 16, height_mm = 200;
+  };
+  auto g = std::make_shared<GeoArgs>();
+  auto* geo = app.add_subcommand("geometry", "Write the heap box (open top) and the funnel as binary STL in mm");
+  geo->add_option("-o,--out", g->out, "Output folder")->capture_default_str();
+  geo->add_option("--width-mm", g->width_mm, "Box width (x)")->capture_default_str();
+  geo->add_option("--depth-mm", g->depth_mm, "Box depth (y)")->capture_default_str();
+  geo->add_option("--height-mm", g->height_mm, "Box height (z)")->capture_default_str();
+  geo->add_option("--outlet-mm", g->outlet_mm, "Funnel stem bore")->capture_default_str();
+  geo->add_option("--top-mm", g->top_mm, "Funnel mouth diameter")->capture_default_str();
+  geo->add_option("--half-angle", g->half_angle, "Funnel cone half-angle [deg]")->capture_default_str();
+  geo->add_option("--stem-mm", g->stem_mm, "Funnel stem length")->capture_default_str();
+  geo->add_option("--outlet-height-mm", g->outlet_height_mm, "Stem exit above the box floor")->capture_default_str();
+  geo->callback([&action, g] {
+    action = [g] {
+      for (double v : {g->width_mm, g->depth_mm, g->height_mm, g->outlet_mm, g->top_mm, g->half_angle, g->outlet_height_mm})
+        require(v > 0 && std::isfinite(v), "geometry: every size must be positive");
+      require(g->outlet_mm < g->top_mm, "geometry: --outlet-mm must be smaller than --top-mm");
+      dem::lab::BoxSpec b{g->width_mm * 1e-3, g->depth_mm * 1e-3, g->height_mm * 1e-3};
+      dem::lab::FunnelSpec f;
+      f.top_diameter = g->top_mm * 1e-3;
+      f.outlet_diameter = g->outlet_mm * 1e-3;
+      f.half_angle_deg = g->half_angle;
+      f.stem_length = g->stem_mm * 1e-3;
+      f.outlet_height = g->outlet_height_mm * 1e-3;
+      f.axis = {0.5 * b.width, 0.5 * b.depth};
+      std::filesystem::create_directories(g->out);
+      write_stl_binary(std::filesystem::path(g->out) / "heap_box.stl", dem::lab::open_box_mesh(b), 1e-3);
+      write_stl_binary(std::filesystem::path(g->out) / "funnel.stl", dem::lab::funnel_mesh(f), 1e-3);
+      log::info("geometry: heap_box.stl and funnel.stl (mm) in {}; funnel cone height {:.1f} mm, top at {:.1f} mm", g->out,
+                f.cone_height() * 1e3, f.top_z() * 1e3);
+      return 0;
+    };
+  });
+}
+
+}  // namespace pb::app
