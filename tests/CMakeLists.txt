@@ -20,12 +20,14 @@ add_executable(pb_dem_tests
   dem/scenario_physics_test.cpp
   dem/engine_test.cpp
   dem/scenario_file_test.cpp
-  dem/cli_run_test.cpp)
+  dem/cli_run_test.cpp
+  dem/lab_measure_test.cpp
+  dem/lab_cli_test.cpp)
 target_include_directories(pb_dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pb_dem_tests PRIVATE pb_dem pb_core GTest::gtest_main pb_warnings nlohmann_json::nlohmann_json
+target_link_libraries(pb_dem_tests PRIVATE pb_lab pb_dem pb_core GTest::gtest_main pb_warnings nlohmann_json::nlohmann_json
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 add_dependencies(pb_dem_tests powderbench)
-target_compile_definitions(pb_dem_tests PRIVATE PB_CLI="$<TARGET_FILE:powderbench>")
+target_compile_definitions(pb_dem_tests PRIVATE PB_CLI="$<TARGET_FILE:powderbench>" PB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(pb_dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 add_executable(pb_imaging_tests

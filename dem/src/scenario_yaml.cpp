@@ -157,7 +157,7 @@ void absolutise_paths(YAML::Node root, const std::filesystem::path& dir) {
   auto fix = [&](YAML::Node n, const char* key) {
     if (n.IsMap() && n[key] && n[key].IsScalar()) {
       const std::filesystem::path p(n[key].as<std::string>());
-      if (p.is_relative()) n[key] = (dir / p).lexically_normal().string();
+      if (p.is_relative()) n[key] = std::filesystem::absolute(dir / p).lexically_normal().string();
     }
   };
   if (root["shapes"] && root["shapes"].IsMap())

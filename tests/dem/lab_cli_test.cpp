@@ -1,0 +1,172 @@
+// Lab tests end to end through the CLI on small systems, the study's data tables, and
+// config errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "pb/core/csv.hpp"
+#include "pb/core/error.hpp"
+#include "pb/dem/scenario.hpp"
+#include "support/temp_dir.hpp"
+
+namespace pb::dem {
+namespace {
+
+const std::string kBeads2mm =
+    "materials:\n"
+    "  glass: {density: 2500, shear_modulus: 1.0e7, poisson: 0.25}\n"
+    "  perspex: {density: 1190, shear_modulus: 1.0e8, poisson: 0.25}\n"
+    "interactions:\n"
+    "  - {pair: [glass, glass], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}\n"
+    "  - {pair: [glass, perspex], restitution: 0.5, friction: 0.3, rolling_friction: 0.1}\n"
+    "shapes:\n"
+    "  bead: {sphere: 1.0e-3}\n";
+
+nlohmann::json read_json(const std::filesystem::path& p) { return nlohmann::json::parse(test::read_text(p)); }
+
+TEST(LabCli, DropReproducesTheRestitution) {
+  test::TempDir dir;
+  test::write_text(dir / "drop.yaml", kBeads2mm + "time_step: {rayleigh_fraction: 0.05}\n"
+                                                  "drop: {shape: bead, material: glass, plate_material: perspex, height: 0.05}\n");
+  std::string err;
+  ASSERT_EQ(test::run_cli("drop " + (dir / "drop.yaml").string() + " --no-progress -o " + (dir / "out").string(), &err), 0) << err;
+  const auto r = read_json(dir / "out" / "drop.json");
+  EXPECT_NEAR(r["impact_velocity"].get<double>(), std::sqrt(2 * 9.81 * 0.05), 0.002);
+  EXPECT_NEAR(r["restitution"].get<double>(), 0.5, 0.01);
+  EXPECT_NEAR(r["restitution_from_height"].get<double>(), 0.5, 0.01);
+}
+
+TEST(LabCli, SmallHeapConservesMassAndHasASlope) {
+  test::TempDir dir;
+  test::write_text(dir / "heap.yaml", kBeads2mm +
+                                          "seed: 3\n"
+                                          "heap:\n"
+                                          "  box: {width: 0.05, depth: 0.016, height: 0.04, material: perspex}\n"
+                                          "  funnel: {top_diameter: 0.035, outlet_diameter: 0.013, stem_length: 0.004, outlet_height: 0.03}\n"
+                                          "  feed: [{shape: bead, material: glass, mass_rate: 0.03, total_mass: 0.002}]\n"
+                                          "  settle: {speed: 0.01, time: 0.05}\n"
+                                          "  max_time: 3\n");
+  std::string err;
+  ASSERT_EQ(test::run_cli("heap " + (dir / "heap.yaml").string() + " --no-progress -o " + (dir / "out").string(), &err), 0) << err;
+  const auto r = read_json(dir / "out" / "heap.json");
+  const double bead = 2500 * 4.0 / 3.0 * M_PI * 1e-9;
+  const long n = r["run"]["inserted"].get<long>();
+  EXPECT_EQ(n, static_cast<long>(std::floor(0.002 / bead + 1e-9)));  // the factory stops at total_mass
+  EXPECT_EQ(r["run"]["lost"].get<long>(), 0);
+  EXPECT_NEAR(r["heap_mass"].get<double>(), n * bead, 1e-12);  // everything ends in the box
+  EXPECT_TRUE(r["settled"].get<bool>());
+  EXPECT_GT(r["angle_of_repose_fit_deg"].get<double>(), 10.0);  // frictional beads form a heap ...
+  EXPECT_LT(r["angle_of_repose_fit_deg"].get<double>(), 45.0);  // ... and not a column
+  EXPECT_GT(r["discharge"]["discharge_time"].get<double>(), 0.0);
+  EXPECT_EQ(CsvTable::read(dir / "out" / "particles_final.csv").rows(), static_cast<std::size_t>(n));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "profile.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "funnel.stl"));
+}
+
+TEST(LabCli, PackIsARandomPacking) {
+  test::TempDir dir;
+  test::write_text(dir / "pack.yaml", kBeads2mm +
+                                          "pack:\n"
+                                          "  cylinder: {diameter: 0.024, height: 0.04, material: perspex}\n"
+                                          "  feed: [{shape: bead, material: glass, count: 700}]\n"
+                                          "  pour_height: 0.025\n"
+                                          "  core_margin: 0.003\n"
+                                          "  settle: {speed: 0.005, time: 0.05}\n"
+                                          "  max_time: 3\n");
+  std::string err;
+  ASSERT_EQ(test::run_cli("pack " + (dir / "pack.yaml").string() + " --no-progress -o " + (dir / "out").string(), &err), 0) << err;
+  const auto r = read_json(dir / "out" / "pack.json");
+  // Poured monodisperse frictional spheres: between random loose (≈0.55) and close (0.64)
+  // packing in the core; lower overall because of the wall layer.
+  EXPECT_GT(r["solid_fraction_core"].get<double>(), 0.50);
+  EXPECT_LT(r["solid_fraction_core"].get<double>(), 0.645);
+  EXPECT_LT(r["solid_fraction_total"].get<double>(), r["solid_fraction_core"].get<double>());
+  EXPECT_NEAR(r["bulk_density_core"].get<double>(), 2500 * r["solid_fraction_core"].get<double>(), 1e-9);
+}
+
+TEST(LabCli, ReplicatesReportMeanAndStd) {
+  test::TempDir dir;
+  test::write_text(dir / "drop.yaml", kBeads2mm + "drop: {shape: bead, material: glass, plate_material: perspex, height: 0.01}\n");
+  std::string err;
+  ASSERT_EQ(test::run_cli("drop " + (dir / "drop.yaml").string() + " --no-progress --replicates 2 -o " + (dir / "out").string(),
+                          &err), 0) << err;
+  const auto r = read_json(dir / "out" / "drop_replicates.json");
+  EXPECT_EQ(r["replicates"].get<int>(), 2);
+  EXPECT_NEAR(r["mean"]["restitution"].get<double>(), 0.5, 0.03);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "rep_1" / "drop.json"));
+}
+
+TEST(LabCli, ConfigErrorsNameTheKey) {
+  test::TempDir dir;
+  const auto cfg = (dir / "bad.yaml").string();
+  std::string err;
+  test::write_text(cfg, kBeads2mm + "heap:\n  box: {width: 0.05, material: perspex}\n  funnel: {outlet: 0.01}\n  feed: []\n");
+  EXPECT_EQ(test::run_cli("heap " + cfg, &err), 1);
+  EXPECT_NE(err.find("heap.funnel.outlet: unknown key"), std::string::npos) << err;
+  test::write_text(cfg, kBeads2mm + "heap:\n  box: {material: steel}\n  feed: [{shape: bead, material: glass, count: 1}]\n");
+  EXPECT_EQ(test::run_cli("heap " + cfg, &err), 1);
+  EXPECT_NE(err.find("heap.box.material: unknown material 'steel'"), std::string::npos) << err;
+  test::write_text(cfg, kBeads2mm + "heap:\n  box: {material: perspex}\n  funnel: {top_diameter: 0.01, outlet_diameter: 0.02}\n"
+                                    "  feed: [{shape: bead, material: glass, count: 1}]\n");
+  EXPECT_EQ(test::run_cli("heap " + cfg, &err), 1);
+  EXPECT_NE(err.find("outlet_diameter: must be smaller than top_diameter"), std::string::npos) << err;
+  test::write_text(cfg, kBeads2mm + "drop: {shape: bead, material: glass, plate_material: perspex, height: .nan}\n");
+  EXPECT_EQ(test::run_cli("drop " + cfg, &err), 1);
+  EXPECT_NE(err.find("drop.height"), std::string::npos) << err;
+}
+
+TEST(StudyData, TablesLoadWithEveryPairDefined) {
+  test::TempDir dir;
+  struct Case {
+    const char* file;
+    const char* a;
+    const char* b;
+    double friction, restitution, surface_energy;
+  };
+  // Spot values: Table 4.1 (TAED–TAED CoF 0.76, CoR 0.32), Table 5.1 / §5.5 (EP–EP 0.75,
+  // 0.10, 0.25 J/m²; EP–TAED 0.060 J/m²), Table 6.3 (agglomerate–perspex 0.42, 0.28).
+  const Case cases[] = {{"binary_bp_taed_clumps.yaml", "TAED", "TAED", 0.76, 0.32, 0},
+                        {"binary_bp_taed_spheres.yaml", "BP", "perspex", 0.42, 0.28, 0},
+                        {"ternary_bp_taed_ep.yaml", "EP", "EP", 0.75, 0.10, 0.25},
+                        {"ternary_bp_taed_ep.yaml", "TAED", "EP", 0.75, 0.20, 0.060},
+                        {"agglomerated_ep_case1.yaml", "BP", "EP", 0.70, 0.20, 0},
+                        {"agglomerated_ep_case2.yaml", "agglomerate", "perspex", 0.42, 0.28, 0}};
+  for (const auto& c : cases) {
+    const auto cfg = dir / "cfg.yaml";
+    test::write_text(cfg, std::string("include: ") + PB_SOURCE_DIR + "/data/study/" + c.file + "\nheap: {}\n");
+    std::string json;
+    const Scenario s = load_scenario(cfg, "heap", &json);
+    const int a = s.materials.index(c.a, "test"), b = s.materials.index(c.b, "test");
+    for (std::size_t i = 0; i < s.materials.size(); ++i)
+      for (std::size_t j = 0; j < s.materials.size(); ++j) {
+        const bool wall_wall = s.materials.material(int(i)).name == "perspex" && s.materials.material(int(j)).name == "perspex";
+        if (!wall_wall) {
+          EXPECT_TRUE(s.materials.has_pair(int(i), int(j))) << c.file << " " << i << "/" << j;
+        }
+      }
+    const auto& law = s.materials.law(a, b);
+    EXPECT_DOUBLE_EQ(law.mu, c.friction) << c.file;
+    EXPECT_NEAR(law.beta, std::log(c.restitution) / std::sqrt(std::log(c.restitution) * std::log(c.restitution) + M_PI * M_PI), 1e-12);
+    EXPECT_DOUBLE_EQ(law.gamma, c.surface_energy) << c.file;
+  }
+}
+
+TEST(ScenarioInclude, LocalDefinitionsWinOverIncluded) {
+  test::TempDir dir;
+  test::write_text(dir / "base.yaml", kBeads2mm);
+  test::write_text(dir / "s.yaml", "include: base.yaml\nduration: 0.1\ntime_step: 1e-6\n"
+                                   "materials: {glass: {density: 2000, shear_modulus: 1.0e7, poisson: 0.25}}\n"
+                                   "interactions: [{pair: [glass, glass], restitution: 0.9, friction: 0.1}]\n");
+  const Scenario s = load_scenario(dir / "s.yaml");
+  EXPECT_DOUBLE_EQ(s.materials.material(s.materials.index("glass", "t")).density, 2000);
+  EXPECT_DOUBLE_EQ(s.materials.material(s.materials.index("perspex", "t")).density, 1190);
+  const int g = s.materials.index("glass", "t");
+  EXPECT_DOUBLE_EQ(s.materials.law(g, g).mu, 0.1);
+  EXPECT_EQ(s.shapes.size(), 1u);
+  test::write_text(dir / "loop.yaml", "include: loop.yaml\n");
+  EXPECT_THROW(load_scenario(dir / "loop.yaml"), Error);
+}
+
+}  // namespace
+}  // namespace pb::dem
