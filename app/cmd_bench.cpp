@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "pb/core/atomic_file.hpp"
+#include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
 #include "pb/shapegen/clump_builder.hpp"
 #include "pb/shapegen/mesh_io.hpp"
@@ -16,6 +17,7 @@
 #include <fstream>
 #include <random>
 
+#include "pb/dem/lab/lab_tests.hpp"
 #include "pb/dem/simulation.hpp"
 #include "pb/imaging/image_analysis.hpp"
 #include "pb/imaging/render.hpp"
@@ -178,6 +180,27 @@ int bench_render(long spheres, int width, int height, int analyse_side, const st
   return 0;
 }
 
+int bench_heap(const std::string& config, const std::string& out, const std::string& json_out) {
+  if (!std::filesystem::exists(config))
+    throw Error(fmt::format("bench heap: {}: no such config (run from the repository root or give --config)", config));
+  dem::lab::LabOptions o;
+  o.out_dir = out;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = dem::lab::run_lab_test("heap", config, o);
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  fmt::print("heap {}: {} particles, {} spheres, {:.3f} s of process in {:.0f} s wall ({:.2f} h) on {} threads, "
+             "{:.3g} sphere-steps/s; angle of repose {:.1f}° (fit {:.1f}°), bulk density {:.0f} kg/m³\n",
+             config, r["run"]["particles"].get<long>(), r["run"]["spheres"].get<long>(), r["run"]["time"].get<double>(), sec,
+             sec / 3600, r["run"]["threads"].get<int>(), r["run"]["sphere_steps_per_s"].get<double>(),
+             r["angle_of_repose_deg"].get<double>(), r["angle_of_repose_fit_deg"].get<double>(),
+             r["bulk_density"].get<double>());
+  if (!json_out.empty()) {
+    nlohmann::json j = {{"config", config}, {"wall_seconds", sec}, {"result", r}};
+    write_file_atomic(json_out, j.dump(2) + "\n");
+  }
+  return 0;
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app, Action& action) {
@@ -223,6 +246,17 @@ void add_bench_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(16, 16384))->capture_default_str();
   render->add_option("--json", r->json, "Write the rows as JSON");
   render->callback([&action, r] { action = [r] { return bench_render(r->spheres, r->width, r->height, r->analyse, r->json); }; });
+
+  struct HeapArgs {
+    std::string config = "data/lab/heap_taed_scale2.yaml", out = "bench_heap_out", json;
+  };
+  auto h = std::make_shared<HeapArgs>();
+  auto* heap = bench->add_subcommand("heap", "Time a whole heap test: by default the study's fastest case, 6,000 five-sphere "
+                                             "TAED clumps at size scale 2 in the full 191 x 16 x 200 mm box (Table 6.1)");
+  heap->add_option("--config", h->config, "Heap config")->capture_default_str();
+  heap->add_option("-o,--out", h->out, "Output folder")->capture_default_str();
+  heap->add_option("--json", h->json, "Write the timing and the result as JSON");
+  heap->callback([&action, h] { action = [h] { return bench_heap(h->config, h->out, h->json); }; });
 
   pour->callback([&action, p] {
     action = [p] {

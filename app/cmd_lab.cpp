@@ -5,6 +5,7 @@
 
 #include "cli_values.hpp"
 #include "commands.hpp"
+#include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
 #include "pb/core/mesh_file.hpp"
@@ -33,6 +34,7 @@ void add_lab_commands(CLI::App& app, Action& action) {
       int replicates = 1, threads = 0;
       long seed_offset = 0;
       bool no_progress = false;
+      std::string sweep;
     };
     auto a = std::make_shared<Args>();
     auto* cmd = app.add_subcommand(kind, std::string(describe(kind)) + ". Writes " + kind +
@@ -46,6 +48,9 @@ void add_lab_commands(CLI::App& app, Action& action) {
     cmd->add_option("--seed-offset", a->seed_offset, "Added to the config's seed")->capture_default_str();
     cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(0, 1024));
     cmd->add_flag("--no-progress", a->no_progress, "No progress line");
+    cmd->add_option("--sweep", a->sweep,
+                    "Sensitivity sweep, one run per value: rolling_friction=0.01,0.05,0.1 (every pair), "
+                    "scale=1,1.26,1.587,2, or shape:NAME=a.json,b.json (e.g. from `shape --sweep`)");
     cmd->callback([&action, a, kind] {
       action = [a, kind] {
         if (a->threads > 0) omp_set_num_threads(a->threads);
@@ -54,6 +59,18 @@ void add_lab_commands(CLI::App& app, Action& action) {
         o.progress = !a->no_progress;
         o.replicates = a->replicates;
         o.seed_offset = a->seed_offset;
+        if (!a->sweep.empty()) {
+          const auto sw = dem::lab::run_lab_sweep(kind, a->config, o, a->sweep);
+          for (const auto& row : sw["runs"]) {
+            const auto& res = row["result"].contains("mean") ? row["result"]["mean"] : row["result"];
+            std::string line = fmt::format("  {} = {:<12}", sw["sweep"].get<std::string>(), row["value"].get<std::string>());
+            for (const char* key : {"angle_of_repose_deg", "angle_of_repose_fit_deg", "bulk_density", "solid_fraction_core",
+                                    "restitution", "discharge_time"})
+              if (res.contains(key) && res[key].is_number()) line += fmt::format("  {} {:.4g}", key, res[key].get<double>());
+            log::info("{}", line);
+          }
+          return 0;
+        }
         const auto r = dem::lab::run_lab_test(kind, a->config, o);
         if (a->replicates > 1) {
           log::info("{}: {} replicates; summary in {}", kind, a->replicates, (o.out_dir / (kind + "_replicates.json")).string());
@@ -66,6 +83,44 @@ void add_lab_commands(CLI::App& app, Action& action) {
       };
     });
   }
+
+  struct MeasureArgs {
+    std::string spheres, out;
+    double width_mm = 191, column_mm = 0, z_max_mm = 1e9, radius_mm = 0, x0_mm = 0, y0_mm = 0, margin_mm = 0;
+  };
+  auto m = std::make_shared<MeasureArgs>();
+  auto* measure = app.add_subcommand("measure", "Lab measurements on an existing sphere table (ours or another code's)");
+  measure->require_subcommand(1);
+  auto* mh = measure->add_subcommand("heap", "Angle of repose (study method and line fit) and height of a heap in a box "
+                                             "spanning x = 0 … width, floor at z = 0");
+  auto* mp = measure->add_subcommand("pack", "Solid fraction in the core of a vertical cylinder and over the filled volume");
+  for (auto* sub : {mh, mp}) {
+    sub->add_option("spheres", m->spheres, "CSV with columns x,y,z,r (m), e.g. spheres_final.csv")->required();
+    sub->add_option("-o,--output", m->out, "Write the JSON here (default: print it)");
+  }
+  mh->add_option("--width-mm", m->width_mm, "Box width (x)")->capture_default_str();
+  mh->add_option("--column-mm", m->column_mm, "Profile column width (default: 2 largest diameters)");
+  mh->add_option("--z-max-mm", m->z_max_mm, "Ignore spheres above (e.g. still in the funnel)");
+  mp->add_option("--radius-mm", m->radius_mm, "Cylinder radius")->required()->check(CLI::PositiveNumber);
+  mp->add_option("--x0-mm", m->x0_mm, "Cylinder axis x")->capture_default_str();
+  mp->add_option("--y0-mm", m->y0_mm, "Cylinder axis y")->capture_default_str();
+  mp->add_option("--margin-mm", m->margin_mm, "Core margin from wall, floor and surface (default: 3 largest diameters)");
+  auto emit = [m](const nlohmann::json& j) {
+    if (m->out.empty()) fmt::print("{}\n", j.dump(2));
+    else write_file_atomic(m->out, j.dump(2) + "\n");
+    return 0;
+  };
+  mh->callback([&action, m, emit] {
+    action = [m, emit] {
+      return emit(dem::lab::measure_heap_file(m->spheres, m->width_mm * 1e-3, m->column_mm * 1e-3, m->z_max_mm * 1e-3));
+    };
+  });
+  mp->callback([&action, m, emit] {
+    action = [m, emit] {
+      return emit(dem::lab::measure_pack_file(m->spheres, m->radius_mm * 1e-3, m->x0_mm * 1e-3, m->y0_mm * 1e-3,
+                                              m->margin_mm * 1e-3));
+    };
+  });
 
   struct GeoArgs {
     std::string out = "geometry";

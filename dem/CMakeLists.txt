@@ -23,6 +23,7 @@ add_library(pb_lab STATIC
   src/lab/pack_test.cpp
   src/lab/drop_test.cpp
   src/lab/discharge_test.cpp
-  src/lab/vibrate_test.cpp)
+  src/lab/vibrate_test.cpp
+  src/lab/measure.cpp)
 target_include_directories(pb_lab PUBLIC include PRIVATE src/lab)
 target_link_libraries(pb_lab PUBLIC pb_dem nlohmann_json::nlohmann_json PRIVATE pb_warnings OpenMP::OpenMP_CXX)

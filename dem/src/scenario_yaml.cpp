@@ -235,6 +235,11 @@ nlohmann::json to_json(const YAML::Node& n) {
 
 Scenario load_scenario(const std::filesystem::path& path) { return load_scenario(path, "", nullptr); }
 
+std::vector<Sphere> load_clump_file(const std::filesystem::path& path) {
+  Reader r{path.string(), path.parent_path()};
+  return clump_file_spheres(r, path, "clump");
+}
+
 Scenario load_scenario(const std::filesystem::path& path, const std::string& section, std::string* section_json) {
   Reader r{path.string(), path.parent_path()};
   YAML::Node root = load_with_includes(path, 0);

@@ -152,6 +152,25 @@ TEST(StudyData, TablesLoadWithEveryPairDefined) {
   }
 }
 
+TEST(StudyData, HeapGeometryIsTheStudysBox) {
+  // data/geometry: the 191 × 16 × 200 mm box (thesis §4.1) and the funnel above its centre, in mm.
+  const Scenario s = load_scenario(std::string(PB_SOURCE_DIR) + "/data/geometry/heap_scenario.yaml");
+  ASSERT_EQ(s.walls.size(), 2u);
+  Eigen::Vector3d lo, hi;
+  mesh_bounds(s.walls[0].mesh, lo, hi);
+  EXPECT_TRUE(lo.isZero(1e-9));
+  EXPECT_TRUE(hi.isApprox(Eigen::Vector3d(0.191, 0.016, 0.2), 1e-9));
+  mesh_bounds(s.walls[1].mesh, lo, hi);
+  EXPECT_NEAR(0.5 * (lo.x() + hi.x()), 0.0955, 1e-6);  // funnel axis over the box centre
+  EXPECT_NEAR(0.5 * (lo.y() + hi.y()), 0.008, 1e-6);
+  EXPECT_NEAR(lo.z(), 0.2, 1e-6);                       // outlet at the box's top edge
+  EXPECT_NEAR(hi.x() - lo.x(), 0.075, 1e-4);            // 75 mm mouth
+  for (const auto& f : s.factories) {                   // feed region inside the funnel
+    EXPECT_GT(f.region_min.z(), lo.z());
+    EXPECT_LT(f.region_max.z(), hi.z());
+  }
+}
+
 TEST(ScenarioInclude, LocalDefinitionsWinOverIncluded) {
   test::TempDir dir;
   test::write_text(dir / "base.yaml", kBeads2mm);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <random>
 
 #include "lab_common.hpp"
 #include "pb/core/error.hpp"
@@ -23,6 +24,10 @@ nlohmann::json run_drop(const std::filesystem::path& config, const LabOptions& o
     const auto q = c.numbers("orientation");
     if (q.size() != 4) c.fail("orientation", "must be a quaternion [w, x, y, z]");
     p.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+  } else {  // a random orientation from the seed, so replicates sample the clump's poses
+    std::mt19937_64 rng(sc.seed);
+    std::normal_distribution<double> n(0.0, 1.0);
+    p.orientation = Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized();
   }
   // Lowest point of the particle in its start orientation.
   double lowest = 0;

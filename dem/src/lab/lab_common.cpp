@@ -99,7 +99,15 @@ LabConfig load_lab_config(const std::filesystem::path& path, const std::string& 
   std::string json;
   Scenario s = load_scenario(path, kind, &json);
   s.seed += static_cast<unsigned long>(o.seed_offset);
+  if (o.rolling_friction) s.materials.set_rolling_friction_all(*o.rolling_friction);
+  for (const auto& [name, file] : o.shape_files) {
+    bool found = false;
+    for (auto& sh : s.shapes)
+      if (sh.name == name) sh = clump_shape(name, load_clump_file(file)), found = true;
+    if (!found) throw Error(fmt::format("--sweep: the config has no shape '{}'", name));
+  }
   auto j = nlohmann::json::parse(json);
+  if (o.scale) j["scale"] = *o.scale;
   if (j.empty() && !j.is_object()) j = nlohmann::json::object();
   return {std::move(s), Cfg(j, path.string(), kind)};
 }
@@ -362,6 +370,51 @@ nlohmann::json run_lab_test(const std::string& kind, const std::filesystem::path
   summary["runs"] = runs;
   write_file_atomic(o.out_dir / (kind + "_replicates.json"), summary.dump(2) + "\n");
   return summary;
+}
+
+nlohmann::json run_lab_sweep(const std::string& kind, const std::filesystem::path& config, const LabOptions& o,
+                             const std::string& sweep) {
+  const auto eq = sweep.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == sweep.size())
+    throw Error(fmt::format("--sweep: '{}' is not KEY=v1,v2,… (rolling_friction, scale or shape:NAME)", sweep));
+  const std::string key = sweep.substr(0, eq);
+  std::vector<std::string> values;
+  for (std::size_t start = eq + 1;;) {
+    const auto comma = sweep.find(',', start);
+    values.push_back(sweep.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  const bool is_shape = key.starts_with("shape:");
+  if (!is_shape && key != "rolling_friction" && key != "scale")
+    throw Error(fmt::format("--sweep: unknown key '{}' (rolling_friction, scale or shape:NAME)", key));
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    LabOptions ok = o;
+    ok.out_dir = o.out_dir / fmt::format("sweep_{}", k);
+    if (is_shape) {
+      std::filesystem::path f(values[k]);
+      ok.shape_files.emplace_back(key.substr(6), f);
+    } else {
+      double v = 0;
+      try {
+        std::size_t used = 0;
+        v = std::stod(values[k], &used);
+        if (used != values[k].size() || !std::isfinite(v)) throw std::invalid_argument(values[k]);
+      } catch (const std::exception&) {
+        throw Error(fmt::format("--sweep: '{}' is not a number", values[k]));
+      }
+      if (key == "scale" && !(v > 0)) throw Error("--sweep: scale values must be > 0");
+      if (key == "rolling_friction" && !(v >= 0)) throw Error("--sweep: rolling friction must be >= 0");
+      (key == "scale" ? ok.scale : ok.rolling_friction) = v;
+    }
+    log::info("{}: sweep {} = {} ({}/{})", kind, key, values[k], k + 1, values.size());
+    const nlohmann::json r = run_lab_test(kind, config, ok);
+    rows.push_back({{"value", values[k]}, {"result", r}, {"out", ok.out_dir.string()}});
+  }
+  nlohmann::json j = {{"test", kind}, {"config", config.string()}, {"sweep", key}, {"runs", rows}};
+  write_file_atomic(o.out_dir / (kind + "_sweep.json"), j.dump(2) + "\n");
+  return j;
 }
 
 }  // namespace pb::dem::lab

@@ -49,6 +49,11 @@ class MaterialTable {
   const Material& material(int i) const { return materials_[i]; }
   const PairLaw& law(int a, int b) const { return laws_[a * materials_.size() + b]; }
   bool has_pair(int a, int b) const { return defined_[a * materials_.size() + b]; }
+  /// Sets the rolling friction of every defined pair (sensitivity sweeps).
+  void set_rolling_friction_all(double mu_r) {
+    for (std::size_t k = 0; k < laws_.size(); ++k)
+      if (defined_[k]) laws_[k].mu_r = mu_r;
+  }
 
  private:
   std::vector<Material> materials_;

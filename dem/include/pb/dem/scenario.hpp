@@ -106,6 +106,9 @@ double resolve_time_step(const Scenario& s);
 
 /// Reads a YAML (or JSON) scenario; relative file paths are resolved from its folder.
 /// Unknown keys, wrong types, missing materials/pairs: pb::Error naming the key and file.
+/// The spheres of a clump file (shapegen JSON, or any JSON/YAML with `spheres: [[x,y,z,r],…]`).
+std::vector<Sphere> load_clump_file(const std::filesystem::path& path);
+
 /// A file may start from another with `include: other.yaml` (materials, shapes and
 /// interactions are merged; see docs/dem.md).
 Scenario load_scenario(const std::filesystem::path& path);

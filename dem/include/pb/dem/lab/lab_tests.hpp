@@ -6,7 +6,9 @@
 /// DEM state. Config keys: docs/validation.md.
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace pb::dem::lab {
 
@@ -15,7 +17,16 @@ struct LabOptions {
   bool progress = true;
   int replicates = 1;     ///< K runs with seeds seed, seed+1, …; mean ± std of every number
   long seed_offset = 0;   ///< added to the config's seed (set per replicate)
+  /// Sensitivity overrides, applied after the config is read: rolling friction of every
+  /// pair, the size scale, a shape's clump file.
+  std::optional<double> rolling_friction, scale;
+  std::vector<std::pair<std::string, std::filesystem::path>> shape_files;
 };
+
+/// "rolling_friction=0.01,0.05,0.1", "scale=1,1.26,1.587,2" or "shape:TAED=a.json,b.json":
+/// one run (with its replicates) per value in <out>/sweep_K, and <out>/<kind>_sweep.json.
+nlohmann::json run_lab_sweep(const std::string& kind, const std::filesystem::path& config, const LabOptions& options,
+                             const std::string& sweep);
 
 /// The test names: heap, pack, drop, discharge, vibrate.
 const std::vector<std::string>& lab_test_names();
@@ -26,5 +37,20 @@ nlohmann::json run_lab_test(const std::string& kind, const std::filesystem::path
 
 /// Mean and population standard deviation of every number (by JSON path) over `runs`.
 nlohmann::json summarise_replicates(const std::vector<nlohmann::json>& runs);
+
+}  // namespace pb::dem::lab
+
+namespace pb::dem::lab {
+
+/// `powderbench measure heap`: the heap measurements on an existing element-sphere table
+/// (ours, or converted from another code's dump): angle of repose both ways, height.
+/// Spheres with x outside [0, width] or z above z_max are ignored.
+nlohmann::json measure_heap_file(const std::filesystem::path& spheres_csv, double width, double column_width, double z_max);
+
+/// `powderbench measure pack`: solid fraction in the core of a vertical cylinder of radius R
+/// on its axis (x0, y0), the core `margin` from the wall, floor and bed surface (sphere
+/// volumes, so for non-overlapping spheres only).
+nlohmann::json measure_pack_file(const std::filesystem::path& spheres_csv, double radius, double x0, double y0,
+                                 double margin);
 
 }  // namespace pb::dem::lab

@@ -1,0 +1,85 @@
+// Measurements on existing sphere tables (`powderbench measure heap|pack`), so states from
+// other DEM codes go through exactly the same code as ours.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "pb/core/csv.hpp"
+#include "pb/core/error.hpp"
+#include "pb/dem/lab/heap_profile.hpp"
+#include "pb/dem/lab/lab_tests.hpp"
+#include "pb/dem/lab/packing.hpp"
+
+namespace pb::dem::lab {
+
+double fill_height(const std::vector<Sphere>& spheres, double radius, double column);  // pack_test.cpp
+
+namespace {
+
+std::vector<Sphere> read_spheres(const std::filesystem::path& path) {
+  const CsvTable t = CsvTable::read(path);
+  const int cx = t.column("x"), cy = t.column("y"), cz = t.column("z"), cr = t.column("r");
+  std::vector<Sphere> s(t.rows());
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    s[i] = {Eigen::Vector3d(t.number(i, cx), t.number(i, cy), t.number(i, cz)), t.number(i, cr)};
+    if (!(s[i].radius > 0)) throw Error(fmt::format("{}: row {}: radius must be > 0", path.string(), i + 2));
+  }
+  if (s.empty()) throw Error(fmt::format("{}: no spheres", path.string()));
+  return s;
+}
+
+nlohmann::json side_json(const SlopeMeasurement& s) {
+  if (!s.valid) return nullptr;
+  return {{"angle_deg", s.angle_deg}, {"fit_angle_deg", s.fit_angle_deg}, {"r2", s.r2}, {"x10", s.x10}, {"x90", s.x90}};
+}
+
+}  // namespace
+
+nlohmann::json measure_heap_file(const std::filesystem::path& path, double width, double column, double z_max) {
+  std::vector<Sphere> in;
+  double dmax = 0;
+  for (const auto& s : read_spheres(path))
+    if (s.centre.x() >= 0 && s.centre.x() <= width && s.centre.z() < z_max) in.push_back(s), dmax = std::max(dmax, 2 * s.radius);
+  if (in.empty()) throw Error(fmt::format("{}: no spheres inside x ∈ [0, {}] below z = {}", path.string(), width, z_max));
+  if (column <= 0) column = 2 * dmax;
+  const auto a = angle_of_repose(surface_profile(in, 0.0, width, column, 0.0));
+  return {{"source", path.string()},          {"spheres", in.size()},
+          {"column_width", column},           {"angle_of_repose_deg", a.angle_deg},
+          {"angle_of_repose_fit_deg", a.fit_angle_deg}, {"left", side_json(a.left)},
+          {"right", side_json(a.right)},      {"heap_height", a.height},
+          {"heap_peak_x", a.peak_x},          {"profile_area", a.area}};
+}
+
+nlohmann::json measure_pack_file(const std::filesystem::path& path, double radius, double x0, double y0, double margin) {
+  const auto spheres = read_spheres(path);
+  double dmax = 0;
+  std::vector<Sphere> shifted;
+  for (const auto& s : spheres) {
+    dmax = std::max(dmax, 2 * s.radius);
+    shifted.push_back({s.centre - Eigen::Vector3d(x0, y0, 0), s.radius});
+  }
+  if (margin <= 0) margin = 3 * dmax;
+  const double h = fill_height(shifted, radius - 2 * dmax, 2 * dmax);
+  if (h <= 2 * margin || radius <= margin)
+    throw Error(fmt::format("{}: the bed ({:.3g} mm) is too shallow for a core {:.3g} mm from the walls", path.string(),
+                            h * 1e3, margin * 1e3));
+  Region core;
+  core.kind = Region::Kind::cylinder;
+  core.radius = radius - margin;
+  core.z0 = margin;
+  core.z1 = h - margin;
+  std::vector<double> vol;
+  for (const auto& s : shifted) vol.push_back(4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius);
+  const Packing p = measure_packing(shifted, vol, vol, core);
+  double total = 0;
+  for (double v : vol) total += v;
+  return {{"source", path.string()},
+          {"spheres", spheres.size()},
+          {"fill_height", h},
+          {"solid_fraction_core", p.solid_fraction},
+          {"solid_fraction_total", total / (std::numbers::pi * radius * radius * h)},
+          {"core", {{"radius", core.radius}, {"z0", core.z0}, {"z1", core.z1}}}};
+}
+
+}  // namespace pb::dem::lab
