@@ -8,13 +8,14 @@
 
 #include "pb/core/error.hpp"
 #include "pb/imaging/mixing_indices.hpp"
+#include "report_json.hpp"
 
 namespace pb::imaging {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+using detail::number_or_null;
 
 /// Statistics of one material over a set of bins, by number or by mass.
 nlohmann::json fraction_stats(const std::vector<int>& bins, const std::vector<std::vector<double>>& amount,

@@ -12,13 +12,14 @@
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
 #include "pb/imaging/mixing_indices.hpp"
+#include "report_json.hpp"
 
 namespace pb::imaging {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+using detail::number_or_null;
 
 /// Particles visible in the image (any element sphere in the slab), by projected centroid.
 struct VisibleParticles {

@@ -2,6 +2,8 @@
 // config errors.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -83,6 +85,57 @@ TEST(LabCli, PackIsARandomPacking) {
   EXPECT_LT(r["solid_fraction_core"].get<double>(), 0.645);
   EXPECT_LT(r["solid_fraction_total"].get<double>(), r["solid_fraction_core"].get<double>());
   EXPECT_NEAR(r["bulk_density_core"].get<double>(), 2500 * r["solid_fraction_core"].get<double>(), 1e-9);
+}
+
+TEST(LabCli, DischargeEmptiesTheFunnelAndConservesMass) {
+  test::TempDir dir;
+  test::write_text(dir / "d.yaml", kBeads2mm +
+                                       "discharge:\n"
+                                       "  funnel: {top_diameter: 0.035, outlet_diameter: 0.012, stem_length: 0.004, outlet_height: 0.02, material: perspex}\n"
+                                       "  fill: [{shape: bead, material: glass, count: 120}]\n"
+                                       "  settle: {speed: 0.01, time: 0.03}\n"
+                                       "  fill_time: 0.6\n"
+                                       "  max_time: 2\n");
+  std::string err;
+  ASSERT_EQ(test::run_cli("discharge " + (dir / "d.yaml").string() + " --no-progress -o " + (dir / "out").string(), &err), 0) << err;
+  const auto r = read_json(dir / "out" / "discharge.json");
+  const double bead = 2500 * 4.0 / 3.0 * M_PI * 1e-9;
+  EXPECT_NEAR(r["fill_mass"].get<double>(), 120 * bead, 1e-12);
+  EXPECT_NEAR(r["discharged_mass"].get<double>(), 120 * bead, 1e-12);  // every bead leaves through the outlet
+  EXPECT_TRUE(r["emptied"].get<bool>());
+  EXPECT_GT(r["mass_flow_rate"].get<double>(), 0.0);
+  EXPECT_GT(r["discharge_time"].get<double>(), 0.0);
+}
+
+TEST(LabCli, GentleVibrationMovesTheBedWithTheBox) {
+  // Γ = A(2πf)²/g = 0.1 < 1: a bed resting on the floor follows the box rigidly, so at a
+  // quarter period its mean height has risen by the amplitude A and at half a period it is back.
+  test::TempDir dir;
+  std::string csv = "id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass\n";
+  int id = 0;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 3; ++j)
+      csv += fmt::format("{},bead,glass,{},{},0.001,1,0,0,0,0,0,0,0,0,0,0\n", id++, 0.0015 + 0.0021 * i, 0.0012 + 0.0021 * j);
+  test::write_text(dir / "bed.csv", csv);
+  const double A = 0.001, f = 5.0;
+  test::write_text(dir / "v.yaml", kBeads2mm + fmt::format("vibrate:\n  from: bed.csv\n"
+                                                           "  box: {{width: 0.024, depth: 0.0075, height: 0.02, material: perspex}}\n"
+                                                           "  amplitude: {}\n  frequency: {}\n  duration: 0.1\n"
+                                                           "  snapshots: [0.05, 0.1]\n", A, f));
+  std::string err;
+  ASSERT_EQ(test::run_cli("vibrate " + (dir / "v.yaml").string() + " --no-progress -o " + (dir / "out").string(), &err), 0) << err;
+  const auto r = read_json(dir / "out" / "vibrate.json");
+  ASSERT_EQ(r["snapshots"].size(), 2u);
+  auto mean_z = [&](const std::string& file) {
+    const CsvTable t = CsvTable::read(dir / "out" / file);
+    double z = 0;
+    for (std::size_t i = 0; i < t.rows(); ++i) z += t.number(i, t.column("z"));
+    return z / t.rows();
+  };
+  const double z0 = 0.001;  // resting height (overlap under gravity is ~1 µm)
+  EXPECT_NEAR(mean_z(r["snapshots"][0]["particles"].get<std::string>()) - z0, A, 0.05 * A);  // t = T/4
+  EXPECT_NEAR(mean_z(r["snapshots"][1]["particles"].get<std::string>()) - z0, 0.0, 0.05 * A);  // t = T/2
+  EXPECT_EQ(r["run"]["lost"].get<long>(), 0);
 }
 
 TEST(LabCli, ReplicatesReportMeanAndStd) {
