@@ -21,5 +21,16 @@ echo
 echo "== demo: an off-screen picture of the final state (OSMesa) =="
 ./build/app/powderbench render demo/drop_out/spheres_final.csv --px-per-mm 40 --mode shaded -o demo/drop_out/final.png
 echo
+echo "== demo: a binary BP/TAED heap (spheres, Table 4.1), then the segregation analysis =="
+B=./build/app/powderbench
+$B heap data/lab/heap_binary_demo.yaml -o demo/heap --no-progress
+$B render demo/heap/spheres_final.csv --region 0,0,0,60,8,30 --px-per-mm 20 --mode shaded \
+   --colours BP=#f2f2f2,TAED=#1f4fd1 -o demo/heap/front_shaded.png
+$B render demo/heap/spheres_final.csv --region 0,0,0,60,8,30 --px-per-mm 20 --slab 0:2mm \
+   --colours BP=#f2f2f2,TAED=#1f4fd1 -o demo/heap/front_id.png
+$B image analyse demo/heap/front_id.png --bin-mm 5 --spheres demo/heap/spheres_final.csv -o demo/heap/front_analysis.json
+$B image bins3d demo/heap/particles_final.csv --bins 6x2x3 --region 0,0,0,60,8,30 -o demo/heap/bins3d.json
+echo
 echo "Outputs are in demo/: open demo/peanut.clump.vtp (Glyph: Sphere, scale by 'diameter') or"
-echo "demo/drop_out/spheres.pvd (Glyph: Sphere, scale by 'radius', factor 2) in ParaView."
+echo "demo/drop_out/spheres.pvd (Glyph: Sphere, scale by 'radius', factor 2) in ParaView;"
+echo "the heap: demo/heap/heap.json (angle of repose), front_shaded.png, front_analysis.json (CoV, S_n)."
