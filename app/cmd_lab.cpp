@@ -33,7 +33,8 @@ void add_lab_commands(CLI::App& app, Action& action) {
       std::string config, out;
       int replicates = 1, threads = 0;
       long seed_offset = 0;
-      bool no_progress = false;
+      bool no_progress = false, resume = false;
+      double checkpoint_every = 0.05;
       std::string sweep;
     };
     auto a = std::make_shared<Args>();
@@ -48,6 +49,13 @@ void add_lab_commands(CLI::App& app, Action& action) {
     cmd->add_option("--seed-offset", a->seed_offset, "Added to the config's seed")->capture_default_str();
     cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(0, 1024));
     cmd->add_flag("--no-progress", a->no_progress, "No progress line");
+    if (kind == "heap" || kind == "pack") {
+      cmd->add_flag("--resume", a->resume, "Continue the run in the output folder from its checkpoint, bit for bit "
+                                          "(same CONFIG; max_time may be raised)");
+      cmd->add_option("--checkpoint-every", a->checkpoint_every, "Checkpoint interval [s of simulated time]; 0: off")
+          ->check(CLI::NonNegativeNumber)
+          ->capture_default_str();
+    }
     cmd->add_option("--sweep", a->sweep,
                     "Sensitivity sweep, one run per value: rolling_friction=0.01,0.05,0.1 (every pair), "
                     "scale=1,1.26,1.587,2, or shape:NAME=a.json,b.json (e.g. from `shape --sweep`)");
@@ -59,6 +67,9 @@ void add_lab_commands(CLI::App& app, Action& action) {
         o.progress = !a->no_progress;
         o.replicates = a->replicates;
         o.seed_offset = a->seed_offset;
+        o.resume = a->resume;
+        o.checkpoint_every = a->checkpoint_every;
+        if (o.resume && (a->replicates > 1 || !a->sweep.empty())) throw Error(kind + ": --resume resumes one run (no --replicates/--sweep)");
         if (!a->sweep.empty()) {
           const auto sw = dem::lab::run_lab_sweep(kind, a->config, o, a->sweep);
           for (const auto& row : sw["runs"]) {

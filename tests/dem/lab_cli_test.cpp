@@ -66,6 +66,34 @@ TEST(LabCli, SmallHeapConservesMassAndHasASlope) {
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "funnel.stl"));
 }
 
+TEST(LabCli, HeapResumesBitForBit) {
+  test::TempDir dir;
+  auto config = [&](double max_time) {
+    return kBeads2mm + fmt::format("seed: 5\n"
+                                   "heap:\n"
+                                   "  box: {{width: 0.05, depth: 0.016, height: 0.04, material: perspex}}\n"
+                                   "  funnel: {{top_diameter: 0.035, outlet_diameter: 0.013, stem_length: 0.004, outlet_height: 0.03}}\n"
+                                   "  feed: [{{shape: bead, material: glass, mass_rate: 0.03, total_mass: 0.0012}}]\n"
+                                   "  settle: {{speed: 0.01, time: 0.05}}\n"
+                                   "  max_time: {}\n", max_time);
+  };
+  const auto cfg = (dir / "heap.yaml").string();
+  std::string err;
+  test::write_text(cfg, config(3.0));
+  ASSERT_EQ(test::run_cli("heap " + cfg + " --no-progress -o " + (dir / "whole").string(), &err), 0) << err;
+  test::write_text(cfg, config(0.1234));  // "interrupted" mid-pour, off the checkpoint grid
+  ASSERT_EQ(test::run_cli("heap " + cfg + " --no-progress -o " + (dir / "split").string(), &err), 0) << err;
+  test::write_text(cfg, config(3.0));
+  ASSERT_EQ(test::run_cli("heap " + cfg + " --no-progress --resume -o " + (dir / "split").string(), &err), 0) << err;
+  EXPECT_EQ(test::read_text(dir / "whole" / "particles_final.csv"), test::read_text(dir / "split" / "particles_final.csv"));
+  const auto a = read_json(dir / "whole" / "heap.json"), b = read_json(dir / "split" / "heap.json");
+  EXPECT_EQ(a["angle_of_repose_deg"], b["angle_of_repose_deg"]);
+  EXPECT_EQ(a["discharge"], b["discharge"]);
+  EXPECT_EQ(a["outlet"], b["outlet"]);
+  EXPECT_EQ(test::run_cli("heap " + cfg + " --no-progress --resume -o " + (dir / "none").string(), &err), 1);
+  EXPECT_NE(err.find("--resume: no checkpoint.bin"), std::string::npos) << err;
+}
+
 TEST(LabCli, PackIsARandomPacking) {
   test::TempDir dir;
   test::write_text(dir / "pack.yaml", kBeads2mm +

@@ -5,6 +5,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <fstream>
 #include <map>
 
 #include "pb/core/atomic_file.hpp"
@@ -256,17 +258,26 @@ SettleTracker settle_tracker(const Cfg& section) {
 }
 
 bool run_checked(Simulation& sim, double check_dt, double max_time, bool progress, const std::string& label,
-                 const std::function<bool()>& check) {
+                 const std::function<bool()>& check, const Checkpointing& ck) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   auto last = start;
   const long steps0 = sim.stats().steps;
-  double next_check = sim.time() + check_dt;
+  // Checks and checkpoints on fixed grids of simulated time, so a resumed run checks at the
+  // same steps as an uninterrupted one.
+  auto next_on_grid = [&](double every) { return (std::floor(sim.time() / every + 0.5) + 1) * every; };
+  double next_check = next_on_grid(check_dt);
+  double next_ck = ck.every > 0 ? next_on_grid(ck.every) : std::numeric_limits<double>::infinity();
   while (sim.time() < max_time - 0.5 * sim.dt()) {
     sim.step();
     if (sim.time() < next_check - 0.5 * sim.dt()) continue;
-    next_check += check_dt;
-    if (check()) return true;
+    next_check = next_on_grid(check_dt);
+    const bool done = check();
+    if (sim.time() >= next_ck - 0.5 * sim.dt()) {
+      ck.save();
+      next_ck = next_on_grid(ck.every);
+    }
+    if (done) return true;
     if (progress) {
       const auto now = Clock::now();
       if (std::chrono::duration<double>(now - last).count() >= 2.0) {
@@ -299,6 +310,12 @@ nlohmann::json run_json(const Simulation& sim) {
           {"inserted", st.inserted},
           {"lost", st.lost},
           {"threads", omp_get_max_threads()}};
+}
+
+std::string read_text_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(fmt::format("{}: cannot open file", path.string()));
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 void write_report(const std::filesystem::path& dir, const std::string& kind, const nlohmann::json& report) {

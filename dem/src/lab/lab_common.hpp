@@ -70,11 +70,17 @@ ElementData element_data(const Simulation& sim);
 /// √(mean body speed²) [m/s].
 double rms_speed(const Simulation& sim);
 
-/// Steps the simulation, calling `check` every `check_dt` of simulated time, until `check`
-/// returns true or `max_time` is reached; prints a progress line every 2 s of wall time.
-/// Returns true if `check` stopped it.
+/// Periodic checkpoints of a lab run: `save` every `every` seconds of simulated time (0: off).
+struct Checkpointing {
+  double every = 0;
+  std::function<void()> save;
+};
+
+/// Steps the simulation, calling `check` every `check_dt` of simulated time (on a fixed time
+/// grid), until `check` returns true or `max_time` is reached; saves checkpoints; prints a
+/// progress line every 2 s of wall time. Returns true if `check` stopped it.
 bool run_checked(Simulation& sim, double check_dt, double max_time, bool progress, const std::string& label,
-                 const std::function<bool()>& check);
+                 const std::function<bool()>& check, const Checkpointing& checkpoints = {});
 
 /// Settled: rms speed below `speed` for `time` seconds while `ready` holds.
 struct SettleTracker {
@@ -96,6 +102,9 @@ void write_final_state(const std::filesystem::path& dir, const Simulation& sim, 
 
 /// Steps, dt, wall time, throughput, particles, lost.
 nlohmann::json run_json(const Simulation& sim);
+
+/// The whole file as text; throws pb::Error naming it.
+std::string read_text_file(const std::filesystem::path& path);
 
 /// Writes `report` to dir/<kind>.json atomically.
 void write_report(const std::filesystem::path& dir, const std::string& kind, const nlohmann::json& report);

@@ -17,6 +17,10 @@ struct LabOptions {
   bool progress = true;
   int replicates = 1;     ///< K runs with seeds seed, seed+1, …; mean ± std of every number
   long seed_offset = 0;   ///< added to the config's seed (set per replicate)
+  /// heap and pack: continue from <out>/checkpoint.bin (written every `checkpoint_every`
+  /// seconds of simulated time and at the end), bit for bit.
+  bool resume = false;
+  double checkpoint_every = 0.05;
   /// Sensitivity overrides, applied after the config is read: rolling friction of every
   /// pair, the size scale, a shape's clump file.
   std::optional<double> rolling_friction, scale;
