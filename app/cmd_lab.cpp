@@ -58,7 +58,7 @@ void add_lab_commands(CLI::App& app, Action& action) {
     }
     cmd->add_option("--sweep", a->sweep,
                     "Sensitivity sweep, one run per value: rolling_friction=0.01,0.05,0.1 (every pair), "
-                    "scale=1,1.26,1.587,2, or shape:NAME=a.json,b.json (e.g. from `shape --sweep`)");
+                    "scale=1,1.26,1.587,2, or shape:NAME=a.json,b.json (clump files; sweep.json#N takes the N-sphere row of a `shape --sweep` output)");
     cmd->callback([&action, a, kind] {
       action = [a, kind] {
         if (a->threads > 0) omp_set_num_threads(a->threads);

@@ -94,7 +94,21 @@ std::vector<Sphere> sphere_list(const Reader& r, const YAML::Node& n, const std:
   return out;
 }
 
-std::vector<Sphere> clump_file_spheres(const Reader& r, const std::filesystem::path& p, const std::string& key) {
+std::vector<Sphere> clump_file_spheres(const Reader& r, const std::filesystem::path& path_in, const std::string& key) {
+  // "sweep.json#N": the N-sphere row of a `shape --sweep` output.
+  std::filesystem::path p = path_in;
+  long row = 0;
+  const std::string text = path_in.string();
+  if (const auto hash = text.rfind('#'); hash != std::string::npos) {
+    p = text.substr(0, hash);
+    try {
+      std::size_t used = 0;
+      row = std::stol(text.substr(hash + 1), &used);
+      if (used != text.size() - hash - 1 || row < 1) throw std::invalid_argument(text);
+    } catch (const std::exception&) {
+      r.fail(key, fmt::format("'{}': after '#' give the number of spheres of a `shape --sweep` row", text));
+    }
+  }
   YAML::Node j;
   try {
     j = YAML::LoadFile(p.string());
@@ -103,8 +117,14 @@ std::vector<Sphere> clump_file_spheres(const Reader& r, const std::filesystem::p
   } catch (const YAML::Exception& e) {
     r.fail(key, fmt::format("clump file '{}' is not valid JSON: {}", p.string(), e.what()));
   }
-  if (!j["spheres"]) r.fail(key, fmt::format("clump file '{}' has no 'spheres'", p.string()));
   Reader inner{p.string(), p.parent_path()};
+  if (row > 0) {
+    if (!j["sweep"] || !j["sweep"].IsSequence()) r.fail(key, fmt::format("'{}' is not a `shape --sweep` output", p.string()));
+    for (const auto& e : j["sweep"])
+      if (e["n_spheres"] && e["n_spheres"].as<long>() == row && e["spheres"]) return sphere_list(inner, e["spheres"], "spheres");
+    r.fail(key, fmt::format("'{}' has no {}-sphere row", p.string(), row));
+  }
+  if (!j["spheres"]) r.fail(key, fmt::format("clump file '{}' has no 'spheres'", p.string()));
   return sphere_list(inner, j["spheres"], "spheres");
 }
 

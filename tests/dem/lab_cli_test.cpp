@@ -252,6 +252,27 @@ TEST(StudyData, HeapGeometryIsTheStudysBox) {
   }
 }
 
+TEST(ScenarioInclude, ClumpFromAShapeSweepRow) {
+  test::TempDir dir;
+  test::write_text(dir / "sweep.json",
+                   R"({"spheres": [[0,0,0,0.001]], "sweep": [{"n_spheres": 1, "spheres": [[0,0,0,0.001]]},
+                       {"n_spheres": 2, "spheres": [[-0.0005,0,0,0.0008],[0.0005,0,0,0.0008]]}]})");
+  test::write_text(dir / "base.yaml", kBeads2mm);
+  test::write_text(dir / "s.yaml", "include: base.yaml\nduration: 0.1\ntime_step: 1e-6\n"
+                                   "shapes: {duo: {clump: 'sweep.json#2'}}\n");
+  const Scenario s = load_scenario(dir / "s.yaml");
+  ASSERT_EQ(s.shapes.size(), 2u);
+  EXPECT_EQ(s.shapes[1].spheres.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.shapes[1].max_radius(), 0.0008);
+  test::write_text(dir / "bad.yaml", "include: base.yaml\nduration: 0.1\ntime_step: 1e-6\nshapes: {x: {clump: 'sweep.json#7'}}\n");
+  try {
+    load_scenario(dir / "bad.yaml");
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("has no 7-sphere row"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ScenarioInclude, LocalDefinitionsWinOverIncluded) {
   test::TempDir dir;
   test::write_text(dir / "base.yaml", kBeads2mm);
