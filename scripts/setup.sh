@@ -24,12 +24,12 @@ echo
 echo "== demo: a binary BP/TAED heap (spheres, Table 4.1), then the segregation analysis =="
 B=./build/app/powderbench
 $B heap data/lab/heap_binary_demo.yaml -o demo/heap --no-progress
-$B render demo/heap/spheres_final.csv --region 0,0,0,60,8,30 --px-per-mm 20 --mode shaded \
+$B render demo/heap/spheres_final.csv --region 0,0,0,60,8,16 --px-per-mm 20 --mode shaded \
    --colours BP=#f2f2f2,TAED=#1f4fd1 -o demo/heap/front_shaded.png
-$B render demo/heap/spheres_final.csv --region 0,0,0,60,8,30 --px-per-mm 20 --slab 0:2mm \
+$B render demo/heap/spheres_final.csv --region 0,0,0,60,8,16 --px-per-mm 20 --slab 0:2mm \
    --colours BP=#f2f2f2,TAED=#1f4fd1 -o demo/heap/front_id.png
 $B image analyse demo/heap/front_id.png --bin-mm 5 --spheres demo/heap/spheres_final.csv -o demo/heap/front_analysis.json
-$B image bins3d demo/heap/particles_final.csv --bins 6x2x3 --region 0,0,0,60,8,30 -o demo/heap/bins3d.json
+$B image bins3d demo/heap/particles_final.csv --bins 6x2x3 --region 0,0,0,60,8,16 -o demo/heap/bins3d.json
 echo
 echo "Outputs are in demo/: open demo/peanut.clump.vtp (Glyph: Sphere, scale by 'diameter') or"
 echo "demo/drop_out/spheres.pvd (Glyph: Sphere, scale by 'radius', factor 2) in ParaView;"
