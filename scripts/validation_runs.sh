@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The runs behind docs/validation.md (about 30 min on 2 cores): the sensitivity trends of the
+# The runs behind docs/validation.md (about 1 h on 2 cores): the sensitivity trends of the
 # study reproduced with our own clumps and spheres. Usage: bash scripts/validation_runs.sh [OUTDIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,3 +14,4 @@ S=data/lab/shapes
 "$B" pack data/lab/pack_taed_scale.yaml --no-progress --sweep scale=1,1.26,1.587,2 -o "$OUT/size_scale"
 "$B" drop data/lab/drop_taed.yaml --no-progress --replicates 5 -o "$OUT/drop_taed"
 "$B" discharge data/lab/discharge_glass_beads.yaml --no-progress -o "$OUT/discharge"
+"$B" heap data/lab/heap_taed_scale.yaml --no-progress --sweep scale=1.26,1.587,2 -o "$OUT/heap_size_scale"

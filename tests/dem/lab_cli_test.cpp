@@ -192,6 +192,10 @@ TEST(LabCli, ConfigErrorsNameTheKey) {
                                     "  feed: [{shape: bead, material: glass, count: 1}]\n");
   EXPECT_EQ(test::run_cli("heap " + cfg, &err), 1);
   EXPECT_NE(err.find("outlet_diameter: must be smaller than top_diameter"), std::string::npos) << err;
+  test::write_text(cfg, kBeads2mm + "heap:\n  box: {material: perspex}\n  funnel: false\n"
+                                    "  feed: [{shape: bead, material: glass, count: 1}]\n");
+  EXPECT_EQ(test::run_cli("heap " + cfg, &err), 1);
+  EXPECT_NE(err.find("heap.feed_region: is required with funnel: false"), std::string::npos) << err;
   test::write_text(cfg, kBeads2mm + "drop: {shape: bead, material: glass, plate_material: perspex, height: .nan}\n");
   EXPECT_EQ(test::run_cli("drop " + cfg, &err), 1);
   EXPECT_NE(err.find("drop.height"), std::string::npos) << err;

@@ -96,9 +96,10 @@ Eigen::AlignedBox3d funnel_feed_region(const FunnelSpec& f, double feed_height) 
 
 nlohmann::json run_heap(const std::filesystem::path& config, const LabOptions& o) {
   auto [sc, c] = load_lab_config(config, "heap", o);
-  c.allow({"box", "funnel", "feed", "feed_height", "scale", "settle", "max_time", "column_width", "check_every",
-           "outlet_bin"});
-  const Cfg box_cfg = c.sub("box"), funnel_cfg = c.sub("funnel");
+  c.allow({"box", "funnel", "feed", "feed_height", "feed_region", "scale", "settle", "max_time", "column_width",
+           "check_every", "outlet_bin"});
+  const bool with_funnel = !c.is_false("funnel");  // `funnel: false`: feed straight from `feed_region`
+  const Cfg box_cfg = c.sub("box"), funnel_cfg = with_funnel ? c.sub("funnel") : Cfg(nlohmann::json::object(), c.file(), "heap.funnel");
   const BoxSpec box = read_box(box_cfg);
   const FunnelSpec funnel = read_funnel(funnel_cfg, box);
   const double scale = c.positive("scale", 1.0);
@@ -106,11 +107,19 @@ nlohmann::json run_heap(const std::filesystem::path& config, const LabOptions& o
   const int box_mat = material_index(sc, box_cfg.text("material"), box_cfg, "material");
   const int funnel_mat = material_index(sc, funnel_cfg.text("material", box_cfg.text("material")), funnel_cfg, "material");
   add_box_walls(sc, box, box_mat);
-  add_funnel_wall(sc, funnel, funnel_mat);
-  const double feed_height = c.positive("feed_height", 0.3 * funnel.cone_height());
-  add_feed(sc, c, "feed", funnel_feed_region(funnel, feed_height), Eigen::Vector3d::Zero());
+  if (with_funnel) add_funnel_wall(sc, funnel, funnel_mat);
+  Eigen::AlignedBox3d feed_region = funnel_feed_region(funnel, c.positive("feed_height", 0.3 * funnel.cone_height()));
+  if (c.has("feed_region")) {
+    const Cfg fr = c.sub("feed_region");
+    fr.allow({"min", "max"});
+    feed_region = Eigen::AlignedBox3d(fr.vec3("min", Eigen::Vector3d::Zero()), fr.vec3("max", Eigen::Vector3d::Zero()));
+    if (!(feed_region.max().array() > feed_region.min().array()).all()) fr.fail("max", "must exceed min on every axis");
+  } else if (!with_funnel) {
+    c.fail("feed_region", "is required with funnel: false");
+  }
+  add_feed(sc, c, "feed", feed_region, Eigen::Vector3d::Zero());
   const double d_max = largest_element_diameter(sc);
-  if (funnel.outlet_diameter < 3 * d_max)
+  if (with_funnel && funnel.outlet_diameter < 3 * d_max)
     log::warn("heap: the funnel outlet ({:.3g} mm) is under 3 particle diameters ({:.3g} mm): it may jam",
               funnel.outlet_diameter * 1e3, d_max * 1e3);
   const double half = 0.5 * std::max(box.width, funnel.top_diameter);
@@ -244,7 +253,7 @@ nlohmann::json run_heap(const std::filesystem::path& config, const LabOptions& o
   for (std::size_t i = 0; i < profile.height.size(); ++i)
     prof += fmt::format("{:.6g},{}\n", profile.x_of(i), std::isfinite(profile.height[i]) ? fmt::format("{:.6g}", profile.height[i]) : "");
   write_file_atomic(o.out_dir / "profile.csv", prof);
-  write_stl_binary(o.out_dir / "funnel.stl", funnel_mesh(funnel), 1.0);
+  if (with_funnel) write_stl_binary(o.out_dir / "funnel.stl", funnel_mesh(funnel), 1.0);
   write_stl_binary(o.out_dir / "box.stl", open_box_mesh(box), 1.0);
   write_report(o.out_dir, "heap", r);
   log::info("heap: angle of repose {:.2f}° (fit {:.2f}°), height {:.1f} mm, mass {:.2f} g, bulk density {:.0f} kg/m³",

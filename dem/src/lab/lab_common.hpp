@@ -23,6 +23,8 @@ class Cfg {
   [[noreturn]] void fail(const std::string& sub, const std::string& msg) const;
   void allow(std::initializer_list<const char*> keys) const;
   bool has(const char* k) const { return j_.contains(k) && !j_[k].is_null(); }
+  /// True if the key is given as `false` (e.g. `funnel: false`).
+  bool is_false(const char* k) const { return j_.contains(k) && j_[k].is_boolean() && !j_[k].get<bool>(); }
   double number(const char* k) const;
   double number(const char* k, double def) const { return has(k) ? number(k) : def; }
   double positive(const char* k, double def) const;
