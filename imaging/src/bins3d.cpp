@@ -36,7 +36,7 @@ nlohmann::json fraction_stats(const std::vector<int>& bins, const std::vector<st
   const double p = member / total;
   const double mean_n = std::accumulate(n.begin(), n.end(), 0.0) / n.size();
   const double cov_r = random_mixture_cov(p, n, draws, rng);
-  // Permutation restricted to these bins.
+  // Permutation over the particles in these bins only (particles of unused bins would bias it).
   std::vector<int> restricted(bin_of.size(), -1);
   std::vector<bool> chosen(nbins, false);
   for (int k : bins) chosen[k] = true;
@@ -83,7 +83,7 @@ nlohmann::json analyse_bins3d(const ParticleSet& set, const Bins3dOptions& o) {
   const int nmat = static_cast<int>(set.materials.size());
   std::vector<int> bin_of(set.particles.size(), -1), material_of(set.particles.size());
   std::vector<double> mass_of(set.particles.size()), ones(set.particles.size(), 1.0);
-  std::vector<double> count(nbins, 0.0), mass_total(nbins, 0.0);
+  std::vector<double> count(nbins, 0.0);
   std::vector<std::vector<double>> number(nmat, std::vector<double>(nbins, 0.0)), mass(nmat, std::vector<double>(nbins, 0.0));
   auto cell = [](double t, double lo, double len, int n) {
     if (len <= 0) return 0;
@@ -105,7 +105,6 @@ nlohmann::json analyse_bins3d(const ParticleSet& set, const Bins3dOptions& o) {
     count[b] += 1;
     number[p.material][b] += 1;
     mass[p.material][b] += p.mass;
-    mass_total[b] += p.mass;
   }
   std::vector<int> used;
   std::vector<std::vector<int>> used_in_layer(ny);
@@ -113,12 +112,6 @@ nlohmann::json analyse_bins3d(const ParticleSet& set, const Bins3dOptions& o) {
     if (count[b] >= o.min_particles) used.push_back(b), used_in_layer[b / (nx * nz)].push_back(b);
   if (used.empty())
     throw Error(fmt::format("bins3d: no bin holds --min-particles {} particles; use fewer bins", o.min_particles));
-  // Bins that drop out of `used` would bias the permutation reference; keep only used ones.
-  std::vector<int> bin_used(bin_of.size(), -1);
-  std::vector<bool> is_used(nbins, false);
-  for (int b : used) is_used[b] = true;
-  for (std::size_t i = 0; i < bin_of.size(); ++i)
-    if (bin_of[i] >= 0 && is_used[bin_of[i]]) bin_used[i] = bin_of[i];
 
   std::mt19937_64 rng(o.seed);
   std::vector<Eigen::Vector3d> positions;
@@ -129,8 +122,8 @@ nlohmann::json analyse_bins3d(const ParticleSet& set, const Bins3dOptions& o) {
     for (std::size_t i = 0; i < member.size(); ++i) member[i] = material_of[i] == m;
     const auto g = gmmi(positions, member, box.min());
     nlohmann::json e;
-    e["number"] = fraction_stats(used, number, count, m, bin_used, material_of, ones, nbins, o.draws, rng, true);
-    e["mass"] = fraction_stats(used, mass, count, m, bin_used, material_of, mass_of, nbins, o.draws, rng, true);
+    e["number"] = fraction_stats(used, number, count, m, bin_of, material_of, ones, nbins, o.draws, rng, true);
+    e["mass"] = fraction_stats(used, mass, count, m, bin_of, material_of, mass_of, nbins, o.draws, rng, true);
     e["gmmi"] = {{"x", number_or_null(g[0])}, {"y", number_or_null(g[1])}, {"z", number_or_null(g[2])},
                  {"mean", number_or_null(g[3])}};
     e["particles"] = std::count(material_of.begin(), material_of.end(), m);
@@ -146,8 +139,8 @@ nlohmann::json analyse_bins3d(const ParticleSet& set, const Bins3dOptions& o) {
     if (!used_in_layer[l].empty())
       for (int m = 0; m < nmat; ++m)
         lm[set.materials[m]] = {
-            {"number", fraction_stats(used_in_layer[l], number, count, m, bin_used, material_of, ones, nbins, o.draws, rng, false)},
-            {"mass", fraction_stats(used_in_layer[l], mass, count, m, bin_used, material_of, mass_of, nbins, o.draws, rng, false)}};
+            {"number", fraction_stats(used_in_layer[l], number, count, m, bin_of, material_of, ones, nbins, o.draws, rng, false)},
+            {"mass", fraction_stats(used_in_layer[l], mass, count, m, bin_of, material_of, mass_of, nbins, o.draws, rng, false)}};
     layer["materials"] = lm;
     layers.push_back(layer);
   }

@@ -113,7 +113,7 @@ ImageAnalysis analyse_image(const Image& image, const ImageAnalysisOptions& o) {
     std::vector<double> c;
     for (int k : used) {
       const auto& b = a.grid.bins[k];
-      c.push_back(double(b.counts[i]) / std::accumulate(b.counts.begin(), b.counts.end(), 0L));  // Eq. 3.33
+      c.push_back(double(b.counts[i]) / b.classified);  // Eq. 3.33
     }
     const Spread s = spread(c);
     const double p = double(material_total[i]) / classified_total;
@@ -183,7 +183,7 @@ void write_image_analysis(const std::filesystem::path& json_path, const ImageAna
   csv << "\n";
   for (std::size_t k = 0; k < a.grid.bins.size(); ++k) {
     const auto& b = a.grid.bins[k];
-    const long total = std::accumulate(b.counts.begin(), b.counts.end(), 0L);
+    const long total = b.classified;
     csv << fmt::format("{},{},{},{:.2f},{:.2f},{:.2f},{:.2f},{:.4f},{},{}", k, b.row, b.col, b.x0, b.y0, b.x1, b.y1,
                        b.fill, b.used ? 1 : 0, std::isfinite(a.particles_per_bin[k]) ? fmt::format("{:.1f}", a.particles_per_bin[k]) : "");
     for (long n : b.counts) csv << "," << n;
@@ -197,8 +197,7 @@ void write_image_analysis(const std::filesystem::path& json_path, const ImageAna
   for (std::size_t i = 0; i < mats.size(); ++i) {
     Image map(a.grid.cols * cell, a.grid.rows * cell);
     for (const auto& b : a.grid.bins) {
-      const long total = std::accumulate(b.counts.begin(), b.counts.end(), 0L);
-      const Rgb c = heat_colour(b.used ? double(b.counts[i]) / total : kNaN);
+      const Rgb c = heat_colour(b.used ? double(b.counts[i]) / b.classified : kNaN);
       for (int y = 0; y < cell; ++y)
         for (int x = 0; x < cell; ++x)
           map.set(b.col * cell + x, b.row * cell + y, (x == 0 || y == 0) ? Rgb{30, 30, 30} : c);

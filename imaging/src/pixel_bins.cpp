@@ -158,15 +158,14 @@ PixelBinGrid count_pixel_bins(const ClassMap& map, const BinOptions& o) {
       const int c = std::min(g.cols - 1, static_cast<int>((x + 0.5 - box[0]) / bw));
       auto& b = g.bins[static_cast<std::size_t>(r) * g.cols + c];
       ++b.powder;
-      if (l >= 0) ++b.counts[l];
+      if (l >= 0) ++b.counts[l], ++b.classified;
     }
   }
   for (auto& b : g.bins) {
     b.fill = b.powder / b.nominal_area;
-    const long classified = std::accumulate(b.counts.begin(), b.counts.end(), 0L);
     if (b.fill < o.min_fill)
       b.dropped = fmt::format("powder fraction {:.3f} below --min-fill {}", b.fill, o.min_fill);
-    else if (classified == 0)
+    else if (b.classified == 0)
       b.dropped = "no classified pixels";
     b.used = b.dropped.empty();
   }

@@ -51,6 +51,7 @@ struct PixelBin {
   double nominal_area = 0;                ///< the bin's full area [px²]
   long powder = 0;                        ///< powder pixels (classified + unclassified)
   std::vector<long> counts;               ///< per material
+  long classified = 0;                    ///< Σ counts
   double fill = 0;                        ///< powder / nominal_area
   bool used = false;
   std::string dropped;                    ///< why not used
