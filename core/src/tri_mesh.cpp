@@ -25,4 +25,17 @@ double surface_area(const TriMesh& mesh) {
   return area;
 }
 
+TriMesh rectangle_mesh(const Eigen::Vector3d& c, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
+  TriMesh m;
+  m.vertices = {c, c + e1, c + e1 + e2, c + e2};
+  m.faces = {{0, 1, 2}, {0, 2, 3}};
+  return m;
+}
+
+void append_mesh(TriMesh& to, const TriMesh& from) {
+  const int base = static_cast<int>(to.vertices.size());
+  to.vertices.insert(to.vertices.end(), from.vertices.begin(), from.vertices.end());
+  for (const auto& f : from.faces) to.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+}
+
 }  // namespace pb

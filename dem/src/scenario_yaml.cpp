@@ -403,8 +403,7 @@ Scenario load_scenario(const std::filesystem::path& path, const std::string& sec
         const Eigen::Vector3d e2 = r.vec3(r.need(n["rectangle"], "edge2", key + ".rectangle"), key + ".rectangle.edge2");
         if (!(e1.cross(e2).norm() > 0)) r.fail(key + ".rectangle", "edge1 and edge2 must span a plane");
         w.kind = Wall::Kind::mesh;
-        w.mesh.vertices = {c, c + e1, c + e1 + e2, c + e2};
-        w.mesh.faces = {{0, 1, 2}, {0, 2, 3}};
+        w.mesh = rectangle_mesh(c, e1, e2);
       } else if (n["box"]) {
         w.kind = Wall::Kind::box;
         r.allow(n["box"], key + ".box", {"min", "max"});

@@ -166,9 +166,7 @@ TEST(MeshInput, SelfIntersectionIsOnlyAWarning) {
   // Two overlapping boxes in one file: closed and manifold, but the surfaces cross.
   TriMesh two = unit_box();
   const TriMesh other = make_box_mesh(Eigen::Vector3d(1, 0.5, 0.5), Eigen::Vector3d(3, 1.5, 1.5));
-  const int base = static_cast<int>(two.vertices.size());
-  two.vertices.insert(two.vertices.end(), other.vertices.begin(), other.vertices.end());
-  for (auto f : other.faces) two.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+  pb::append_mesh(two, other);
   pb::test::write_text(dir / "two.stl", ascii_stl(two));
   MeshLoadOptions o;
   o.metres_per_unit = 1.0;

@@ -34,8 +34,6 @@ nlohmann::json run_discharge(const std::filesystem::path& config, const LabOptio
   sc.walls.push_back(gate);
   add_feed(sc, c, "fill", funnel_feed_region(funnel, c.positive("feed_height", 0.3 * funnel.cone_height())),
            Eigen::Vector3d::Zero());
-  for (auto& f : sc.factories)
-    if (!f.count_mode()) f.mass_rate = std::max(f.mass_rate, 0.0);
   const double top = funnel.top_z();
   sc.domain = Eigen::AlignedBox3d(Eigen::Vector3d(funnel.axis.x() - funnel.top_diameter, funnel.axis.y() - funnel.top_diameter,
                                                   funnel.outlet_height - 0.05),

@@ -15,15 +15,6 @@
 #include "pb/dem/lab/lab_geometry.hpp"
 
 namespace pb::dem::lab {
-namespace {
-
-nlohmann::json slope_json(const SlopeMeasurement& s) {
-  if (!s.valid) return nullptr;
-  return {{"angle_deg", s.angle_deg}, {"fit_angle_deg", s.fit_angle_deg}, {"r2", std::isfinite(s.r2) ? nlohmann::json(s.r2) : nlohmann::json(nullptr)},
-          {"x10", s.x10}, {"x90", s.x90}, {"z_low", s.z_low}, {"z_top", s.z_top}, {"points", s.points}};
-}
-
-}  // namespace
 
 BoxSpec read_box(const Cfg& c) {
   c.allow({"width", "depth", "height", "material"});

@@ -318,6 +318,13 @@ std::string read_text_file(const std::filesystem::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+nlohmann::json slope_json(const SlopeMeasurement& s) {
+  if (!s.valid) return nullptr;
+  return {{"angle_deg", s.angle_deg}, {"fit_angle_deg", s.fit_angle_deg},
+          {"r2", std::isfinite(s.r2) ? nlohmann::json(s.r2) : nlohmann::json(nullptr)},
+          {"x10", s.x10}, {"x90", s.x90}, {"z_low", s.z_low}, {"z_top", s.z_top}, {"points", s.points}};
+}
+
 void write_report(const std::filesystem::path& dir, const std::string& kind, const nlohmann::json& report) {
   write_file_atomic(dir / (kind + ".json"), report.dump(2) + "\n");
 }

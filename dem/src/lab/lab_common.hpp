@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pb/core/sphere.hpp"
+#include "pb/dem/lab/heap_profile.hpp"
 #include "pb/dem/lab/lab_geometry.hpp"
 #include "pb/dem/lab/lab_tests.hpp"
 #include "pb/dem/scenario.hpp"
@@ -107,6 +108,9 @@ nlohmann::json run_json(const Simulation& sim);
 
 /// The whole file as text; throws pb::Error naming it.
 std::string read_text_file(const std::filesystem::path& path);
+
+/// One side of the angle-of-repose measurement as JSON (null when not measurable).
+nlohmann::json slope_json(const SlopeMeasurement& s);
 
 /// Writes `report` to dir/<kind>.json atomically.
 void write_report(const std::filesystem::path& dir, const std::string& kind, const nlohmann::json& report);

@@ -6,12 +6,6 @@
 namespace pb::dem::lab {
 namespace {
 
-void append(TriMesh& to, const TriMesh& from) {
-  const int base = static_cast<int>(to.vertices.size());
-  to.vertices.insert(to.vertices.end(), from.vertices.begin(), from.vertices.end());
-  for (const auto& f : from.faces) to.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
-}
-
 /// A ring band between two circles (z0, r0) and (z1, r1) about the axis.
 void add_band(TriMesh& m, const Eigen::Vector2d& axis, int n, double z0, double r0, double z1, double r1) {
   const int base = static_cast<int>(m.vertices.size());
@@ -47,21 +41,14 @@ TriMesh funnel_mesh(const FunnelSpec& f) {
   return m;
 }
 
-TriMesh rectangle_mesh(const Eigen::Vector3d& c, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
-  TriMesh m;
-  m.vertices = {c, c + e1, c + e1 + e2, c + e2};
-  m.faces = {{0, 1, 2}, {0, 2, 3}};
-  return m;
-}
-
 TriMesh open_box_mesh(const BoxSpec& b) {
   TriMesh m;
   const Eigen::Vector3d X(b.width, 0, 0), Y(0, b.depth, 0), Z(0, 0, b.height), O = Eigen::Vector3d::Zero();
-  append(m, rectangle_mesh(O, Y, X));            // floor, normal +z
-  append(m, rectangle_mesh(O, X, Z));            // front (y = 0)
-  append(m, rectangle_mesh(O + Y, Z, X));        // back (y = d)
-  append(m, rectangle_mesh(O, Z, Y));            // left (x = 0)
-  append(m, rectangle_mesh(O + X, Y, Z));        // right (x = w)
+  append_mesh(m, rectangle_mesh(O, Y, X));            // floor, normal +z
+  append_mesh(m, rectangle_mesh(O, X, Z));            // front (y = 0)
+  append_mesh(m, rectangle_mesh(O + Y, Z, X));        // back (y = d)
+  append_mesh(m, rectangle_mesh(O, Z, Y));            // left (x = 0)
+  append_mesh(m, rectangle_mesh(O + X, Y, Z));        // right (x = w)
   return m;
 }
 

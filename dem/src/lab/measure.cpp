@@ -10,10 +10,9 @@
 #include "pb/dem/lab/heap_profile.hpp"
 #include "pb/dem/lab/lab_tests.hpp"
 #include "pb/dem/lab/packing.hpp"
+#include "lab_common.hpp"
 
 namespace pb::dem::lab {
-
-double fill_height(const std::vector<Sphere>& spheres, double radius, double column);  // pack_test.cpp
 
 namespace {
 
@@ -29,11 +28,6 @@ std::vector<Sphere> read_spheres(const std::filesystem::path& path) {
   return s;
 }
 
-nlohmann::json side_json(const SlopeMeasurement& s) {
-  if (!s.valid) return nullptr;
-  return {{"angle_deg", s.angle_deg}, {"fit_angle_deg", s.fit_angle_deg}, {"r2", s.r2}, {"x10", s.x10}, {"x90", s.x90}};
-}
-
 }  // namespace
 
 nlohmann::json measure_heap_file(const std::filesystem::path& path, double width, double column, double z_max) {
@@ -46,8 +40,8 @@ nlohmann::json measure_heap_file(const std::filesystem::path& path, double width
   const auto a = angle_of_repose(surface_profile(in, 0.0, width, column, 0.0));
   return {{"source", path.string()},          {"spheres", in.size()},
           {"column_width", column},           {"angle_of_repose_deg", a.angle_deg},
-          {"angle_of_repose_fit_deg", a.fit_angle_deg}, {"left", side_json(a.left)},
-          {"right", side_json(a.right)},      {"heap_height", a.height},
+          {"angle_of_repose_fit_deg", a.fit_angle_deg}, {"left", slope_json(a.left)},
+          {"right", slope_json(a.right)},      {"heap_height", a.height},
           {"heap_peak_x", a.peak_x},          {"profile_area", a.area}};
 }
 
@@ -61,14 +55,7 @@ nlohmann::json measure_pack_file(const std::filesystem::path& path, double radiu
   }
   if (margin <= 0) margin = 3 * dmax;
   const double h = fill_height(shifted, radius - 2 * dmax, 2 * dmax);
-  if (h <= 2 * margin || radius <= margin)
-    throw Error(fmt::format("{}: the bed ({:.3g} mm) is too shallow for a core {:.3g} mm from the walls", path.string(),
-                            h * 1e3, margin * 1e3));
-  Region core;
-  core.kind = Region::Kind::cylinder;
-  core.radius = radius - margin;
-  core.z0 = margin;
-  core.z1 = h - margin;
+  const Region core = cylinder_core(radius, h, margin, path.string());
   std::vector<double> vol;
   for (const auto& s : shifted) vol.push_back(4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius);
   const Packing p = measure_packing(shifted, vol, vol, core);

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <map>
 #include <numbers>
 
 #include "lab_common.hpp"
@@ -13,24 +12,6 @@
 #include "pb/dem/lab/packing.hpp"
 
 namespace pb::dem::lab {
-
-/// Mean height of the top surface over square columns of width `column` whose centres lie
-/// within `radius` of the axis.
-double fill_height(const std::vector<Sphere>& spheres, double radius, double column) {
-  std::map<std::pair<long, long>, double> top;
-  for (const auto& s : spheres) {
-    const auto key = std::make_pair(std::lround(std::floor(s.centre.x() / column)), std::lround(std::floor(s.centre.y() / column)));
-    auto [it, fresh] = top.try_emplace(key, s.centre.z() + s.radius);
-    if (!fresh) it->second = std::max(it->second, s.centre.z() + s.radius);
-  }
-  double sum = 0;
-  long n = 0;
-  for (const auto& [k, z] : top) {
-    const double cx = (k.first + 0.5) * column, cy = (k.second + 0.5) * column;
-    if (std::hypot(cx, cy) <= radius) sum += z, ++n;
-  }
-  return n ? sum / n : 0.0;
-}
 
 nlohmann::json run_pack(const std::filesystem::path& config, const LabOptions& o) {
   auto [sc, c] = load_lab_config(config, "pack", o);
@@ -85,16 +66,7 @@ nlohmann::json run_pack(const std::filesystem::path& config, const LabOptions& o
 
   const ElementData ed = element_data(sim);
   const double h = fill_height(ed.spheres, R - 2 * d, 2 * d);
-  const double margin = c.positive("core_margin", 3 * d);
-  if (h <= 2 * margin || R <= margin)
-    throw Error(fmt::format("{}: pack: the bed ({:.3g} mm deep) is too shallow or narrow for a core region {:.3g} mm "
-                            "from the walls; pour more or set pack.core_margin",
-                            config.string(), h * 1e3, margin * 1e3));
-  Region core;
-  core.kind = Region::Kind::cylinder;
-  core.radius = R - margin;
-  core.z0 = margin;
-  core.z1 = h - margin;
+  const Region core = cylinder_core(R, h, c.positive("core_margin", 3 * d), config.string() + ": pack (pack.core_margin)");
   const Packing pc = measure_packing(ed.spheres, ed.mass, ed.volume, core);
   Region whole;
   whole.kind = Region::Kind::cylinder;

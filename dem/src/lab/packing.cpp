@@ -1,7 +1,12 @@
 #include "pb/dem/lab/packing.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <map>
 #include <numbers>
+
+#include "pb/core/error.hpp"
 
 namespace pb::dem::lab {
 namespace {
@@ -71,6 +76,35 @@ Packing measure_packing(const std::vector<Sphere>& spheres, const std::vector<do
   p.bulk_density = p.mass / p.region_volume;
   p.solid_fraction = p.solid_volume / p.region_volume;
   return p;
+}
+
+double fill_height(const std::vector<Sphere>& spheres, double radius, double column) {
+  std::map<std::pair<long, long>, double> top;
+  for (const auto& s : spheres) {
+    const auto key = std::make_pair(std::lround(std::floor(s.centre.x() / column)), std::lround(std::floor(s.centre.y() / column)));
+    auto [it, fresh] = top.try_emplace(key, s.centre.z() + s.radius);
+    if (!fresh) it->second = std::max(it->second, s.centre.z() + s.radius);
+  }
+  double sum = 0;
+  long n = 0;
+  for (const auto& [k, z] : top) {
+    const double cx = (k.first + 0.5) * column, cy = (k.second + 0.5) * column;
+    if (std::hypot(cx, cy) <= radius) sum += z, ++n;
+  }
+  return n ? sum / n : 0.0;
+}
+
+Region cylinder_core(double radius, double h, double margin, const std::string& what) {
+  if (h <= 2 * margin || radius <= margin)
+    throw Error(fmt::format("{}: the bed ({:.3g} mm deep) is too shallow or narrow for a core region {:.3g} mm from the "
+                            "walls; pour more or lower the core margin",
+                            what, h * 1e3, margin * 1e3));
+  Region core;
+  core.kind = Region::Kind::cylinder;
+  core.radius = radius - margin;
+  core.z0 = margin;
+  core.z1 = h - margin;
+  return core;
 }
 
 }  // namespace pb::dem::lab

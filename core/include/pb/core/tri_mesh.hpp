@@ -21,4 +21,11 @@ void scale_mesh(TriMesh& mesh, double scale);
 /// Total surface area [m^2].
 double surface_area(const TriMesh& mesh);
 
+/// A planar parallelogram (two triangles) from a corner and two edge vectors; the normal
+/// is e1 × e2.
+TriMesh rectangle_mesh(const Eigen::Vector3d& corner, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2);
+
+/// Appends `from`'s vertices and faces to `to` (indices shifted).
+void append_mesh(TriMesh& to, const TriMesh& from);
+
 }  // namespace pb

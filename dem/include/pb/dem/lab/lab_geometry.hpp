@@ -34,7 +34,4 @@ TriMesh funnel_mesh(const FunnelSpec& f);
 /// The open box: floor and four walls.
 TriMesh open_box_mesh(const BoxSpec& b);
 
-/// An axis-aligned rectangle (two triangles) from a corner and two edge vectors.
-TriMesh rectangle_mesh(const Eigen::Vector3d& corner, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2);
-
 }  // namespace pb::dem::lab

@@ -42,10 +42,6 @@ nlohmann::json run_lab_test(const std::string& kind, const std::filesystem::path
 /// Mean and population standard deviation of every number (by JSON path) over `runs`.
 nlohmann::json summarise_replicates(const std::vector<nlohmann::json>& runs);
 
-}  // namespace pb::dem::lab
-
-namespace pb::dem::lab {
-
 /// `powderbench measure heap`: the heap measurements on an existing element-sphere table
 /// (ours, or converted from another code's dump): angle of repose both ways, height.
 /// Spheres with x outside [0, width] or z above z_max are ignored.

@@ -2,6 +2,7 @@
 /// Bulk density and solid fraction in a measurement region (an axis-aligned box or a
 /// vertical cylinder), counting each element sphere by the fraction of its volume inside.
 #include <Eigen/Geometry>
+#include <string>
 #include <vector>
 
 #include "pb/core/sphere.hpp"
@@ -34,5 +35,14 @@ struct Packing {
 /// (for clumps, the body's values split by element volume, so overlaps are not counted twice).
 Packing measure_packing(const std::vector<Sphere>& spheres, const std::vector<double>& mass,
                         const std::vector<double>& solid_volume, const Region& region);
+
+/// Mean height of a bed's top surface (max z + r) over square columns of width `column`
+/// whose centres lie within `radius` of the z axis.
+double fill_height(const std::vector<Sphere>& spheres, double radius, double column);
+
+/// The core of a bed of height h in a vertical cylinder of radius R on the z axis: `margin`
+/// from the wall, the floor and the surface. Throws pb::Error, prefixed by `what`, if the bed
+/// is too shallow or narrow for it.
+Region cylinder_core(double radius, double h, double margin, const std::string& what);
 
 }  // namespace pb::dem::lab
