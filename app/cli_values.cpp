@@ -6,38 +6,22 @@
 #include <sstream>
 
 #include "pb/core/error.hpp"
+#include "pb/core/parse_numbers.hpp"
 
 namespace pb::app {
 namespace {
 
+/// parse_finite as an out-parameter, for the chained checks below.
 bool to_number(const std::string& s, double& v) {
-  try {
-    std::size_t used = 0;
-    v = std::stod(s, &used);
-    return used == s.size() && std::isfinite(v);
-  } catch (const std::exception&) {
-    return false;
-  }
+  const auto x = parse_finite(s);
+  if (x) v = *x;
+  return x.has_value();
 }
 
 }  // namespace
 
-std::vector<double> parse_numbers(const std::string& text, const std::string& what, std::size_t count) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    double v = 0;
-    if (!to_number(item, v)) throw Error(fmt::format("{}: '{}' is not a finite number", what, item));
-    out.push_back(v);
-  }
-  if (out.empty() || (count > 0 && out.size() != count))
-    throw Error(fmt::format("{}: expected {} comma-separated numbers, got '{}'", what, count > 0 ? count : 1, text));
-  return out;
-}
-
 Eigen::AlignedBox3d parse_region_mm(const std::string& text, const std::string& what) {
-  const auto v = parse_numbers(text, what, 6);
+  const auto v = parse_number_list(text, what, 6);
   const Eigen::Vector3d lo(v[0], v[1], v[2]), hi(v[3], v[4], v[5]);
   if (!(hi.array() > lo.array()).all())
     throw Error(fmt::format("{}: each max must exceed its min (xmin,ymin,zmin,xmax,ymax,zmax in mm)", what));

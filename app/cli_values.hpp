@@ -9,9 +9,6 @@
 
 namespace pb::app {
 
-/// Comma-separated finite numbers, exactly `count` of them (count 0: any number ≥ 1).
-std::vector<double> parse_numbers(const std::string& text, const std::string& what, std::size_t count = 0);
-
 /// "xmin,ymin,zmin,xmax,ymax,zmax" in mm → a box in metres.
 Eigen::AlignedBox3d parse_region_mm(const std::string& text, const std::string& what);
 

@@ -10,6 +10,7 @@
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
+#include "pb/core/parse_numbers.hpp"
 #include "pb/imaging/bins3d.hpp"
 #include "pb/imaging/image_analysis.hpp"
 
@@ -32,7 +33,7 @@ std::vector<Eigen::Vector2d> parse_roi(const std::string& text) {
   std::size_t start = 0;
   while (start <= text.size()) {
     const auto semi = text.find(';', start);
-    const auto v = parse_numbers(text.substr(start, semi == std::string::npos ? std::string::npos : semi - start),
+    const auto v = parse_number_list(text.substr(start, semi == std::string::npos ? std::string::npos : semi - start),
                                  "--roi", 2);
     pts.emplace_back(v[0], v[1]);
     if (semi == std::string::npos) break;

@@ -7,7 +7,8 @@ add_library(pb_core STATIC
   src/tri_mesh.cpp
   src/mesh_file.cpp
   src/mass_properties.cpp
-  src/csv.cpp)
+  src/csv.cpp
+  src/parse_numbers.cpp)
 target_include_directories(pb_core PUBLIC include)
 target_link_libraries(pb_core PUBLIC fmt::fmt Eigen3::Eigen
   PRIVATE pb_warnings assimp::assimp OpenMP::OpenMP_CXX)

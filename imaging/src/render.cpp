@@ -8,10 +8,10 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "osmesa_renderer.hpp"
 #include "pb/core/error.hpp"
+#include "pb/core/parse_numbers.hpp"
 
 namespace pb::imaging {
 namespace {
@@ -19,21 +19,12 @@ namespace {
 constexpr int kMaxImageSide = 16384;  // llvmpipe's largest framebuffer side
 
 Eigen::Vector3d parse_vector(const std::string& text, const std::string& what) {
-  std::stringstream ss(text);
-  std::string item;
-  std::vector<double> v;
-  while (std::getline(ss, item, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw Error(fmt::format("{}: '{}' is not front, back or a direction dx,dy,dz", what, text));
-    }
-  }
-  if (v.size() != 3 || !std::isfinite(v[0] + v[1] + v[2]))
+  try {
+    const auto v = parse_number_list(text, what, 3);
+    return {v[0], v[1], v[2]};
+  } catch (const Error&) {
     throw Error(fmt::format("{}: '{}' is not front, back or a direction dx,dy,dz", what, text));
-  return {v[0], v[1], v[2]};
+  }
 }
 
 /// The default colours for materials the user did not list.

@@ -13,6 +13,7 @@
 #include "pb/core/csv.hpp"
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
+#include "pb/core/parse_numbers.hpp"
 #include "pb/dem/run.hpp"
 
 namespace pb::dem::lab {
@@ -420,14 +421,9 @@ nlohmann::json run_lab_sweep(const std::string& kind, const std::filesystem::pat
       std::filesystem::path f(values[k]);
       ok.shape_files.emplace_back(key.substr(6), f);
     } else {
-      double v = 0;
-      try {
-        std::size_t used = 0;
-        v = std::stod(values[k], &used);
-        if (used != values[k].size() || !std::isfinite(v)) throw std::invalid_argument(values[k]);
-      } catch (const std::exception&) {
-        throw Error(fmt::format("--sweep: '{}' is not a number", values[k]));
-      }
+      const auto parsed = parse_finite(values[k]);
+      if (!parsed) throw Error(fmt::format("--sweep: '{}' is not a number", values[k]));
+      const double v = *parsed;
       if (key == "scale" && !(v > 0)) throw Error("--sweep: scale values must be > 0");
       if (key == "rolling_friction" && !(v >= 0)) throw Error("--sweep: rolling friction must be >= 0");
       (key == "scale" ? ok.scale : ok.rolling_friction) = v;
