@@ -2,13 +2,13 @@
 // photographed heap; powderbench image bins3d TABLE — the 3D bin analysis of the simulation.
 #include <fmt/format.h>
 
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_values.hpp"
 #include "commands.hpp"
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
+#include "pb/core/json_file.hpp"
 #include "pb/core/log.hpp"
 #include "pb/core/parse_numbers.hpp"
 #include "pb/imaging/bins3d.hpp"
@@ -16,16 +16,6 @@
 
 namespace pb::app {
 namespace {
-
-nlohmann::json read_json_file(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  if (!in) throw Error(fmt::format("{}: cannot open file", p.string()));
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(fmt::format("{}: not valid JSON ({})", p.string(), e.what()));
-  }
-}
 
 /// "x,y;x,y;…" in pixels: a polygon (≥ 3 points) or a rectangle from two corners.
 std::vector<Eigen::Vector2d> parse_roi(const std::string& text) {

@@ -8,9 +8,10 @@ add_library(pb_core STATIC
   src/mesh_file.cpp
   src/mass_properties.cpp
   src/csv.cpp
-  src/parse_numbers.cpp)
+  src/parse_numbers.cpp
+  src/json_file.cpp)
 target_include_directories(pb_core PUBLIC include)
-target_link_libraries(pb_core PUBLIC fmt::fmt Eigen3::Eigen
+target_link_libraries(pb_core PUBLIC fmt::fmt Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE pb_warnings assimp::assimp OpenMP::OpenMP_CXX)
 
 # The one VTK translation unit, in its own library so only its users link VTK.

@@ -92,6 +92,12 @@ TEST(LabCli, HeapResumesBitForBit) {
   EXPECT_EQ(a["outlet"], b["outlet"]);
   EXPECT_EQ(test::run_cli("heap " + cfg + " --no-progress --resume -o " + (dir / "none").string(), &err), 1);
   EXPECT_NE(err.find("--resume: no checkpoint.bin"), std::string::npos) << err;
+  // A state file from another time than the checkpoint (a save interrupted between the two).
+  auto state = read_json(dir / "split" / "heap_state.json");
+  state["time"] = 0.01;
+  test::write_text(dir / "split" / "heap_state.json", state.dump());
+  EXPECT_EQ(test::run_cli("heap " + cfg + " --no-progress --resume -o " + (dir / "split").string(), &err), 1);
+  EXPECT_NE(err.find("are from different times"), std::string::npos) << err;
 }
 
 TEST(LabCli, PackIsARandomPacking) {

@@ -131,25 +131,19 @@ nlohmann::json run_heap(const std::filesystem::path& config, const LabOptions& o
   std::vector<Passage> passages;
   double t_empty = -1;
   // Checkpoint: the engine's state plus what the measurement has gathered so far.
-  const auto ck_path = o.out_dir / "checkpoint.bin", state_path = o.out_dir / "heap_state.json";
-  Checkpointing ck{o.checkpoint_every, [&] {
-                     nlohmann::json st = {{"t_empty", t_empty}, {"settle_since", settle.since}};
-                     st["out_ids"] = std::vector<long>(out_ids.begin(), out_ids.end());
-                     for (const auto& p : passages) st["passages"].push_back({p.t, p.material, p.mass});
-                     sim.save_checkpoint(ck_path);
-                     write_file_atomic(state_path, st.dump() + "\n");
-                   }};
+  const Checkpointing ck = lab_checkpoints(sim, o, "heap", [&] {
+    nlohmann::json st = {{"t_empty", t_empty}, {"settle_since", settle.since}};
+    st["out_ids"] = std::vector<long>(out_ids.begin(), out_ids.end());
+    for (const auto& p : passages) st["passages"].push_back({p.t, p.material, p.mass});
+    return st;
+  });
   if (o.resume) {
-    if (!std::filesystem::exists(ck_path) || !std::filesystem::exists(state_path))
-      throw Error(fmt::format("heap: --resume: no checkpoint.bin and heap_state.json in {}", o.out_dir.string()));
-    sim.load_checkpoint(ck_path);
-    const auto st = nlohmann::json::parse(read_text_file(state_path));
+    const auto st = resume_lab_run(sim, o, "heap");
     t_empty = st.at("t_empty").get<double>();
     settle.since = st.at("settle_since").get<double>();
     for (long id : st.at("out_ids")) out_ids.insert(id);
     if (st.contains("passages"))
       for (const auto& p : st["passages"]) passages.push_back({p[0].get<double>(), p[1].get<int>(), p[2].get<double>()});
-    log::info("heap: resumed at t = {:.4f} s", sim.time());
   }
   const bool settled = run_checked(sim, check_dt, max_time, o.progress, "heap", [&] {
     const auto& b = sim.bodies();

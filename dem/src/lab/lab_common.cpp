@@ -6,12 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <fstream>
 #include <map>
 
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/csv.hpp"
 #include "pb/core/error.hpp"
+#include "pb/core/json_file.hpp"
 #include "pb/core/log.hpp"
 #include "pb/core/parse_numbers.hpp"
 #include "pb/dem/run.hpp"
@@ -258,6 +258,29 @@ SettleTracker settle_tracker(const Cfg& section) {
   return s;
 }
 
+Checkpointing lab_checkpoints(Simulation& sim, const LabOptions& o, const std::string& kind,
+                              std::function<nlohmann::json()> state) {
+  return {o.checkpoint_every, [&sim, dir = o.out_dir, kind, state = std::move(state)] {
+            nlohmann::json st = state();
+            st["time"] = sim.time();
+            sim.save_checkpoint(dir / "checkpoint.bin");
+            write_file_atomic(dir / (kind + "_state.json"), st.dump() + "\n");
+          }};
+}
+
+nlohmann::json resume_lab_run(Simulation& sim, const LabOptions& o, const std::string& kind) {
+  const auto ck = o.out_dir / "checkpoint.bin", state = o.out_dir / (kind + "_state.json");
+  if (!std::filesystem::exists(ck) || !std::filesystem::exists(state))
+    throw Error(fmt::format("{}: --resume: no checkpoint.bin and {}_state.json in {}", kind, kind, o.out_dir.string()));
+  sim.load_checkpoint(ck);
+  nlohmann::json st = read_json_file(state);
+  if (!st.contains("time") || !st["time"].is_number() || st["time"].get<double>() != sim.time())
+    throw Error(fmt::format("{}: --resume: {} and checkpoint.bin are from different times (interrupted while saving?)",
+                            kind, state.string()));
+  log::info("{}: resumed at t = {:.4f} s", kind, sim.time());
+  return st;
+}
+
 bool run_checked(Simulation& sim, double check_dt, double max_time, bool progress, const std::string& label,
                  const std::function<bool()>& check, const Checkpointing& ck) {
   using Clock = std::chrono::steady_clock;
@@ -311,12 +334,6 @@ nlohmann::json run_json(const Simulation& sim) {
           {"inserted", st.inserted},
           {"lost", st.lost},
           {"threads", omp_get_max_threads()}};
-}
-
-std::string read_text_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(fmt::format("{}: cannot open file", path.string()));
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 nlohmann::json slope_json(const SlopeMeasurement& s) {

@@ -79,6 +79,15 @@ struct Checkpointing {
   std::function<void()> save;
 };
 
+/// Checkpoints of test `kind`: the engine's checkpoint.bin and `state()` (what the
+/// measurement has gathered) in <kind>_state.json, stamped with the simulated time.
+Checkpointing lab_checkpoints(Simulation& sim, const LabOptions& o, const std::string& kind,
+                              std::function<nlohmann::json()> state);
+
+/// --resume: loads checkpoint.bin into `sim` and returns the measurement state saved with it.
+/// Throws pb::Error if either is missing or they are from different times (an interrupted save).
+nlohmann::json resume_lab_run(Simulation& sim, const LabOptions& o, const std::string& kind);
+
 /// Steps the simulation, calling `check` every `check_dt` of simulated time (on a fixed time
 /// grid), until `check` returns true or `max_time` is reached; saves checkpoints; prints a
 /// progress line every 2 s of wall time. Returns true if `check` stopped it.
@@ -105,9 +114,6 @@ void write_final_state(const std::filesystem::path& dir, const Simulation& sim, 
 
 /// Steps, dt, wall time, throughput, particles, lost.
 nlohmann::json run_json(const Simulation& sim);
-
-/// The whole file as text; throws pb::Error naming it.
-std::string read_text_file(const std::filesystem::path& path);
 
 /// One side of the angle-of-repose measurement as JSON (null when not measurable).
 nlohmann::json slope_json(const SlopeMeasurement& s);

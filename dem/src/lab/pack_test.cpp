@@ -47,18 +47,8 @@ nlohmann::json run_pack(const std::filesystem::path& config, const LabOptions& o
   sc.duration = max_time;
   sc.check();
   Simulation sim(std::move(sc));
-  const auto ck_path = o.out_dir / "checkpoint.bin", state_path = o.out_dir / "pack_state.json";
-  Checkpointing ck{o.checkpoint_every, [&] {
-                     sim.save_checkpoint(ck_path);
-                     write_file_atomic(state_path, nlohmann::json{{"settle_since", settle.since}}.dump() + "\n");
-                   }};
-  if (o.resume) {
-    if (!std::filesystem::exists(ck_path) || !std::filesystem::exists(state_path))
-      throw Error(fmt::format("pack: --resume: no checkpoint.bin and pack_state.json in {}", o.out_dir.string()));
-    sim.load_checkpoint(ck_path);
-    settle.since = nlohmann::json::parse(read_text_file(state_path)).at("settle_since").get<double>();
-    log::info("pack: resumed at t = {:.4f} s", sim.time());
-  }
+  const Checkpointing ck = lab_checkpoints(sim, o, "pack", [&] { return nlohmann::json{{"settle_since", settle.since}}; });
+  if (o.resume) settle.since = resume_lab_run(sim, o, "pack").at("settle_since").get<double>();
   const bool settled = run_checked(sim, c.positive("check_every", 1e-3), max_time, o.progress, "pack",
                                    [&] { return settle.update(sim.time(), rms_speed(sim), sim.factories_done()); }, ck);
   ck.save();
