@@ -104,8 +104,10 @@ ImageAnalysis analyse_image(const Image& image, const ImageAnalysisOptions& o) {
   nlohmann::json materials = nlohmann::json::object();
   long classified_total = 0;
   std::vector<long> material_total(nmat, 0);
-  for (int k : used)
-    for (std::size_t i = 0; i < nmat; ++i) material_total[i] += a.grid.bins[k].counts[i], classified_total += a.grid.bins[k].counts[i];
+  for (int k : used) {
+    classified_total += a.grid.bins[k].classified;
+    for (std::size_t i = 0; i < nmat; ++i) material_total[i] += a.grid.bins[k].counts[i];
+  }
   std::vector<double> n_used;
   for (int k : used) n_used.push_back(a.particles_per_bin[k]);
   const bool have_n = std::all_of(n_used.begin(), n_used.end(), [](double n) { return std::isfinite(n) && n > 0; });

@@ -163,10 +163,10 @@ nlohmann::json run_heap(const std::filesystem::path& config, const LabOptions& o
   if (!settled) log::warn("heap: stopped at max_time {} s before the heap settled", max_time);
 
   // Heap measurements from the particles inside the box.
-  const ElementData ed = element_data(sim);
+  const auto& el = sim.elements();
   std::vector<Sphere> in_box;
-  for (const auto& s : ed.spheres)
-    if (s.centre.z() < funnel.outlet_height && s.centre.x() >= 0 && s.centre.x() <= box.width) in_box.push_back(s);
+  for (std::size_t k = 0; k < el.size(); ++k)
+    if (el.x[k].z() < funnel.outlet_height && el.x[k].x() >= 0 && el.x[k].x() <= box.width) in_box.push_back({el.x[k], el.r[k]});
   const HeapProfile profile = surface_profile(in_box, 0.0, box.width, column, 0.0);
   const ReposeAngle aor = angle_of_repose(profile);
   double heap_mass = 0;
