@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <random>
 
@@ -80,26 +82,60 @@ dem::Scenario pour_scenario(long bodies, bool clumps) {
   return s;
 }
 
-int bench_pour(long bodies, bool clumps, double settle, long steps, const std::vector<int>& threads) {
-  fmt::print("pour: {} {}, settle {:.3g} s, then {} timed steps\n", bodies, clumps ? "5-sphere clumps" : "spheres (d = 1 mm)",
-             settle, steps);
+struct PourArgs {
+  long spheres = 10000;
+  long clumps = 0;
+  double settle = 0.05;
+  long steps = 2000;
+  int repeat = 3;
+  std::vector<int> threads{1, 2};
+  std::string bed, json;
+};
+
+int bench_pour(const PourArgs& a) {
+  const bool clumps = a.clumps > 0;
+  const long bodies = clumps ? a.clumps : a.spheres;
+  fmt::print("pour: {} {}, settle {:.3g} s, then the best of {} x {} timed steps\n", bodies,
+             clumps ? "5-sphere clumps" : "spheres (d = 1 mm)", a.settle, a.repeat, a.steps);
   fmt::print("{:>8} {:>10} {:>10} {:>14} {:>14} {:>12}\n", "threads", "spheres", "contacts", "steps/s",
              "sphere-steps/s", "B/sphere");
   double base = 0.0;
-  for (int th : threads) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int th : a.threads) {
     omp_set_num_threads(th);
     const double rss0 = resident_bytes();
     dem::Simulation sim(pour_scenario(bodies, clumps));
-    sim.run_until(settle);
+    if (!a.bed.empty() && std::filesystem::exists(a.bed)) {
+      sim.load_checkpoint(a.bed);  // the settled bed of an earlier run with the same --spheres/--clumps
+    } else {
+      sim.run_until(a.settle);
+      if (!a.bed.empty()) sim.save_checkpoint(a.bed);
+    }
     const double bytes = (resident_bytes() - rss0) / sim.elements().size();
-    const auto t0 = std::chrono::steady_clock::now();
-    for (long k = 0; k < steps; ++k) sim.step();
-    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double rate = steps * static_cast<double>(sim.elements().size()) / sec;
+    const long builds0 = sim.stats().neighbour_builds;
+    std::vector<double> seconds;
+    for (int rep = 0; rep < a.repeat; ++rep) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (long k = 0; k < a.steps; ++k) sim.step();
+      seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    const double best = *std::min_element(seconds.begin(), seconds.end());
+    const double worst = *std::max_element(seconds.begin(), seconds.end());
+    const double rate = a.steps * static_cast<double>(sim.elements().size()) / best;
     if (base == 0.0) base = rate;
-    fmt::print("{:>8} {:>10} {:>10} {:>14.0f} {:>14.3g} {:>12.0f}   ({:.2f}x the first row)\n", th, sim.elements().size(),
-               sim.contact_count(), steps / sec, rate, bytes, rate / base);
+    fmt::print("{:>8} {:>10} {:>10} {:>14.0f} {:>14.3g} {:>12.0f}   ({:.2f}x the first row; slowest block {:.3g})\n", th,
+               sim.elements().size(), sim.contact_count(), a.steps / best, rate, bytes, rate / base,
+               a.steps * static_cast<double>(sim.elements().size()) / worst);
+    const long builds = sim.stats().neighbour_builds - builds0;
+    fmt::print("{:>8} {} listed pairs ({:.2f} per sphere), a neighbour-list build every {:.0f} steps\n", "",
+               sim.neighbour_pairs(), static_cast<double>(sim.neighbour_pairs()) / sim.elements().size(),
+               builds > 0 ? static_cast<double>(a.steps * a.repeat) / builds : 0.0);
+    rows.push_back({{"threads", th}, {"spheres", sim.elements().size()}, {"contacts", sim.contact_count()},
+                    {"sphere_steps_per_s", rate}, {"slowest_block_sphere_steps_per_s",
+                                                    a.steps * static_cast<double>(sim.elements().size()) / worst},
+                    {"bytes_per_sphere", bytes}, {"neighbour_pairs", sim.neighbour_pairs()}});
   }
+  if (!a.json.empty()) write_file_atomic(a.json, rows.dump(2) + "\n");
   return 0;
 }
 
@@ -218,13 +254,6 @@ void add_bench_command(CLI::App& app, Action& action) {
   shape->add_option("--json", a->json, "Write the rows as JSON");
   shape->callback([&action, a] { action = [a] { return bench_shape(a->triangles, a->spheres, a->json); }; });
 
-  struct PourArgs {
-    long spheres = 10000;
-    long clumps = 0;
-    double settle = 0.05;
-    long steps = 2000;
-    std::vector<int> threads{1, 2};
-  };
   auto p = std::make_shared<PourArgs>();
   auto* pour = bench->add_subcommand("pour", "DEM throughput (sphere-steps/s) on a settled bed in a 30x16x60 mm box");
   pour->add_option("--spheres", p->spheres, "Number of d = 1 mm spheres")->capture_default_str();
@@ -232,6 +261,12 @@ void add_bench_command(CLI::App& app, Action& action) {
   pour->add_option("--settle", p->settle, "Simulated settling time before timing [s]")->capture_default_str();
   pour->add_option("--steps", p->steps, "Timed steps")->capture_default_str();
   pour->add_option("--threads", p->threads, "Thread counts to time, comma separated")->delimiter(',')->capture_default_str();
+  pour->add_option("--repeat", p->repeat, "Timed blocks of --steps per thread count; the fastest is reported "
+                                          "(the slowest too: shared machines vary)")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  pour->add_option("--bed", p->bed, "Checkpoint of the settled bed: loaded if it exists (skips the settling), "
+                                    "else written after settling");
+  pour->add_option("--json", p->json, "Write the rows as JSON");
   struct RenderArgs {
     long spheres = 1000000;
     int width = 1920, height = 1080, analyse = 4000;
@@ -260,8 +295,7 @@ void add_bench_command(CLI::App& app, Action& action) {
 
   pour->callback([&action, p] {
     action = [p] {
-      return p->clumps > 0 ? bench_pour(p->clumps, true, p->settle, p->steps, p->threads)
-                           : bench_pour(p->spheres, false, p->settle, p->steps, p->threads);
+      return bench_pour(*p);
     };
   });
 }

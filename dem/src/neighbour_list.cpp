@@ -87,11 +87,4 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
   }
 }
 
-double NeighbourList::max_displacement(const std::vector<Eigen::Vector3d>& x) const {
-  if (x.size() != ref_x.size()) return 1e300;
-  double m = 0.0;
-  for (std::size_t i = 0; i < x.size(); ++i) m = std::max(m, (x[i] - ref_x[i]).squaredNorm());
-  return std::sqrt(m);
-}
-
 }  // namespace pb::dem

@@ -21,8 +21,6 @@ struct NeighbourList {
   /// (−1: new element), so histories follow their pairs.
   void build(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& r,
              const std::vector<int>& body, double reach, const std::vector<int>& new_to_old);
-  /// Largest displacement since the last build.
-  double max_displacement(const std::vector<Eigen::Vector3d>& x) const;
   std::size_t pairs() const { return j.size(); }
 };
 

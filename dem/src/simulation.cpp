@@ -19,6 +19,7 @@
 
 #include "mesh_wall.hpp"
 #include "neighbour_list.hpp"
+#include "pair_batch.hpp"
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
 #include "pb/dem/contact_law.hpp"
@@ -39,6 +40,18 @@ struct PlaneWall {
   int wall;
   Eigen::Vector3d point, normal;
   double radius = 0.0;
+  /// Distance of x from the wall surface (positive on the particles' side) with the wall's
+  /// point at `origin`; `n` gets the unit normal there (towards the particles).
+  double gap(const Eigen::Vector3d& x, const Eigen::Vector3d& origin, Eigen::Vector3d& n) const {
+    const Eigen::Vector3d rel = x - origin;
+    const double along = rel.dot(normal);
+    n = normal;
+    if (radius <= 0.0) return along;
+    const Eigen::Vector3d radial = rel - along * normal;  // inside a cylinder: to the mantle, inwards
+    const double rho = radial.norm();
+    n = rho > 0.0 ? Eigen::Vector3d(-radial / rho) : Eigen::Vector3d::UnitX();
+    return radius - rho;
+  }
 };
 
 struct MeshWall {
@@ -49,6 +62,28 @@ struct MeshWall {
 struct MeshContactMemory {
   long key;  ///< (mesh wall index << 32) | triangle
   ContactHistory history;
+};
+
+/// Position and radius of an element sphere: the 32 bytes the neighbour-pair test reads.
+struct alignas(32) ElementPos {
+  double x, y, z, r;
+};
+
+/// What a contact needs of an element besides its position, refreshed every step.
+struct alignas(64) ElementKin {
+  Eigen::Vector3d v;      ///< velocity of the element centre at the force evaluation time
+  Eigen::Vector3d w;      ///< angular velocity of its body
+  Eigen::Vector3d w_hat;  ///< ω/|ω| (zero when not spinning): rolling-friction direction
+  Eigen::Vector3d arm;    ///< element centre − body centre of mass
+  double m;               ///< body mass
+  double roll_cap2;       ///< (|L|/dt)²: the largest rolling torque that cannot reverse the spin, squared
+  int material;
+  bool has_arm;           ///< a clump element (the lever needs a square root)
+};
+
+/// A listed pair: element i and its index k in the neighbour list.
+struct PairRef {
+  int i, k;
 };
 
 /// Below this many elements/bodies a loop runs on one thread (fork/join costs more).
@@ -82,6 +117,8 @@ struct Simulation::Impl {
   std::vector<std::vector<int>> mesh_candidates;          // element → (mesh << 24 | tri) keys; see below
   std::vector<std::vector<MeshContactMemory>> mesh_memory;
   std::vector<Eigen::Vector3d> mesh_ref_disp;
+  std::vector<int> plane_cand_offset, plane_cand;         // element → planes within reach (CSR)
+  std::vector<Eigen::Vector3d> plane_ref_disp;            // plane displacements at the last build
   bool rebuild_needed = true;
   bool bodies_changed = false;  // bodies added/removed since the last drift
   std::vector<int> pending_new_to_old;
@@ -91,6 +128,8 @@ struct Simulation::Impl {
   std::vector<char> shape_is_sphere;  // one element at the centroid: isotropic inertia, no lever arms
 
   std::vector<std::vector<Eigen::Vector3d>> tf, tt;  // per-thread force/torque buffers
+  std::vector<std::vector<PairRef>> pair_refs;       // per-thread pairs in contact this step
+  std::vector<std::unique_ptr<PairBatch>> batches;   // per-thread SoA batch for the pair kernel
   std::size_t contacts = 0;
 
   // ---- set-up ----------------------------------------------------------------------
@@ -164,6 +203,7 @@ struct Simulation::Impl {
     }
     rebuild_needed = true;
     bodies_changed = true;
+    derived_stale = true;
     return static_cast<int>(b.size()) - 1;
   }
 
@@ -211,6 +251,7 @@ struct Simulation::Impl {
     pending_new_to_old = std::move(new_to_old);
     rebuild_needed = true;
     bodies_changed = true;
+    derived_stale = true;
   }
 
   // ---- neighbours --------------------------------------------------------------------
@@ -242,80 +283,330 @@ struct Simulation::Impl {
         }
       }
     }
+    build_plane_candidates();
     ++stats.neighbour_builds;
     rebuild_needed = false;
+    max_disp2 = 0.0;
+  }
+
+  /// Planes (and cylinders) within r + reach of each element at this build, as CSR rows;
+  /// a plane history left in use by an element now out of reach is ended (it cannot be
+  /// touching: the reach covers the skin and the JKR break distance).
+  void build_plane_candidates() {
+    const int ne = static_cast<int>(e.size());
+    plane_ref_disp.resize(planes.size());
+    for (std::size_t p = 0; p < planes.size(); ++p) plane_ref_disp[p] = sc.walls[planes[p].wall].motion.displacement(t);
+    plane_cand_offset.assign(ne + 1, 0);
+    plane_cand.clear();
+    Eigen::Vector3d n;
+    for (int i = 0; i < ne; ++i) {
+      for (std::size_t p = 0; p < planes.size(); ++p) {
+        const std::size_t slot = i * planes.size() + p;
+        if (planes[p].gap(e.x[i], planes[p].point + plane_ref_disp[p], n) < e.r[i] + reach) {
+          plane_cand.push_back(static_cast<int>(p));
+        } else if (plane_active[slot]) {
+          plane_history[slot] = ContactHistory{};
+          plane_active[slot] = 0;
+        }
+      }
+      plane_cand_offset[i + 1] = static_cast<int>(plane_cand.size());
+    }
   }
 
   bool needs_rebuild() const {
     if (rebuild_needed) return true;
-    if (nl.max_displacement(e.x) > 0.5 * skin) return true;
+    if (max_disp2 > 0.25 * skin * skin) return true;  // an element moved more than skin/2
     for (std::size_t m = 0; m < meshes.size(); ++m)
       if ((sc.walls[meshes[m].wall].motion.displacement(t) - mesh_ref_disp[m]).norm() > 0.5 * skin) return true;
+    for (std::size_t p = 0; p < planes.size(); ++p)
+      if ((sc.walls[planes[p].wall].motion.displacement(t) - plane_ref_disp[p]).norm() > 0.5 * skin) return true;
     return false;
   }
 
-  // ---- forces ------------------------------------------------------------------------
+  // ---- per-step element records ------------------------------------------------------
   // Velocities at the force evaluation time t+dt, predicted from the half-step values with
   // the previous forces (second-order accurate damping; plain half-step velocities bias
-  // strongly damped impacts by several per cent).
-  std::vector<Eigen::Vector3d> v_eval, w_eval;
+  // strongly damped impacts by several per cent), copied with everything else a contact
+  // needs into one record per element (xr, kin), so the pair loop reads two records per
+  // pair instead of a dozen body arrays.
+  std::vector<ElementPos> xr;
+  std::vector<ElementKin> kin;
+  std::vector<double> inv_mass;              // per body
+  std::vector<Eigen::Vector3d> inv_inertia;  // per body, principal
+  bool derived_stale = true;                 // bodies added/removed/loaded since the last refresh
+  double max_disp2 = 0.0;                    // largest squared element displacement since the build
 
-  void predict_velocity(int i) {
-    v_eval[i] = b.v[i] + b.force[i] * (0.5 * dt / b.mass[i]);
-    w_eval[i] = omega_of(i, b.q[i], b.L[i] + 0.5 * dt * b.torque[i]);
-  }
-
-  void predict_velocities() {
-    v_eval.resize(b.size());
-    w_eval.resize(b.size());
-#pragma omp parallel for schedule(static) if (b.size() > kParallelMin)
-    for (int i = 0; i < static_cast<int>(b.size()); ++i) predict_velocity(i);
-  }
-
-  Eigen::Vector3d point_velocity(int body, const Eigen::Vector3d& p) const {
-    return v_eval[body] + w_eval[body].cross(p - b.x[body]);
-  }
-
-  /// Rolling-friction torque on `body` (EDEM constant directional model), capped so that it
-  /// cannot reverse the spin within one step (a constant torque would otherwise make
-  /// resting particles chatter). Compares squares: one square root (|ω|) per call.
-  Eigen::Vector3d rolling(int body, double mu_r, double fn, double lever) const {
-    return rolling_torque(mu_r, fn, lever, w_eval[body], b.L[body].squaredNorm() / (dt * dt));
-  }
-
-  /// Distance from a body's centre to a contact point on its element sphere of radius r at
-  /// overlap δ: exact without a square root when the body is a plain sphere.
-  double lever(int body, const Eigen::Vector3d& xc, double r, double delta) const {
-    return shape_is_sphere[b.shape[body]] ? r - 0.5 * delta : (xc - b.x[body]).norm();
-  }
-
-  /// Applies one contact on element i (body bi) at point xc; other body bj (−1: wall).
-  void apply(int tid, int bi, int bj, const Eigen::Vector3d& xc, const ContactResult& c, const PairLaw& law,
-             double lever_i, double lever_j) {
-    auto& F = tf[tid];
-    auto& T = tt[tid];
-    F[bi] += c.force;
-    T[bi] += (xc - b.x[bi]).cross(c.force);
-    if (law.mu_r > 0.0) T[bi] += rolling(bi, law.mu_r, c.fn_magnitude, lever_i);
-    if (bj >= 0) {
-      F[bj] -= c.force;
-      T[bj] -= (xc - b.x[bj]).cross(c.force);
-      if (law.mu_r > 0.0) T[bj] += rolling(bj, law.mu_r, c.fn_magnitude, lever_j);
+  void refresh_body_constants() {
+    inv_mass.resize(b.size());
+    inv_inertia.resize(b.size());
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      inv_mass[i] = 1.0 / b.mass[i];
+      inv_inertia[i] = b.inertia[i].cwiseInverse();
     }
+    xr.resize(e.size());
+    kin.resize(e.size());
+    derived_stale = false;
+  }
+
+  /// Predicted velocities of body i and the records of its elements (positions current).
+  void refresh_records(int i) {
+    const Eigen::Vector3d v = b.v[i] + b.force[i] * (0.5 * dt * inv_mass[i]);
+    const Eigen::Vector3d L = b.L[i] + 0.5 * dt * b.torque[i];
+    const bool sphere = shape_is_sphere[b.shape[i]];
+    const Eigen::Vector3d w = sphere ? Eigen::Vector3d(L * inv_inertia[i].x()) : omega_of(i, b.q[i], L);
+    const Eigen::Vector3d w_hat = spin_direction(w);
+    const double cap2 = b.L[i].squaredNorm() / (dt * dt);
+    const int first = body_first[i];
+    const int last = sphere ? first + 1 : body_end(i);
+    for (int k = first; k < last; ++k) {
+      xr[k] = {e.x[k].x(), e.x[k].y(), e.x[k].z(), e.r[k]};
+      ElementKin& r = kin[k];
+      r.has_arm = !sphere;
+      r.arm = sphere ? Eigen::Vector3d::Zero() : Eigen::Vector3d(e.x[k] - b.x[i]);
+      r.v = sphere ? v : Eigen::Vector3d(v + w.cross(r.arm));
+      r.w = w;
+      r.w_hat = w_hat;
+      r.m = b.mass[i];
+      r.roll_cap2 = cap2;
+      r.material = b.material[i];
+    }
+  }
+
+  void refresh_all_records() {
+    if (derived_stale) refresh_body_constants();
+#pragma omp parallel for schedule(static) if (b.size() > kParallelMin)
+    for (int i = 0; i < static_cast<int>(b.size()); ++i) refresh_records(i);
+  }
+
+  int body_end(int i) const {
+    return i + 1 < static_cast<int>(b.size()) ? body_first[i + 1] : static_cast<int>(e.size());
+  }
+
+  // ---- forces ------------------------------------------------------------------------
+  /// Distance from a body's centre to the contact point on its element at `lever` (element
+  /// centre to contact point) along −n: no square root for a plain sphere.
+  static double body_lever(const ElementKin& k, double lever, const Eigen::Vector3d& n) {
+    return k.has_arm ? (k.arm - lever * n).norm() : lever;
+  }
+
+  /// Accumulators of one thread: force and torque (about the element centre) per element.
+  struct Sink {
+    Eigen::Vector3d* F;
+    Eigen::Vector3d* T;
+    std::size_t contacts = 0;
+    double limit = 0.0;  // max_overlap
+    double worst = 0.0;  // largest overlap/radius seen beyond the limit
+    void overlap(double delta, double r) {
+      if (delta > limit * r) worst = std::max(worst, delta / r);
+    }
+  };
+
+  /// One contact between element i and a wall (plane, cylinder or mesh triangle) moving at
+  /// `wall_v`; n points from the wall to i. Adds to fi/ti; false if not in contact.
+  bool wall_contact(const ElementPos& pi, const ElementKin& ki, const Eigen::Vector3d& n, double delta,
+                    const Eigen::Vector3d& wall_v, const PairLaw& law, ContactHistory& h, Eigen::Vector3d& fi,
+                    Eigen::Vector3d& ti, Sink& sink) const {
+    const double li = pi.r - 0.5 * delta;
+    const ContactKinematics k{n, delta, pi.r, ki.m, ki.v - li * ki.w.cross(n) - wall_v};
+    const ContactResult c = evaluate_contact(law, k, dt, h);
+    if (!c.active) return false;
+    ++sink.contacts;
+    sink.overlap(delta, pi.r);
+    fi += c.force;
+    ti -= li * n.cross(c.force);
+    if (law.mu_r > 0.0) ti += rolling_torque(law.mu_r, c.fn_magnitude, body_lever(ki, li, n), ki.w_hat, ki.roll_cap2);
+    return true;
+  }
+
+  /// Listed pairs of elements [begin, end) that touch or carry a history in use (pass 1 of
+  /// the contact loop): a branch-free filter, so that the evaluation loop that follows is not
+  /// broken by a mispredicted branch for every listed pair that is apart.
+  void collect_pairs(int begin, int end, std::vector<PairRef>& out) const {
+    out.resize(nl.offset[end] - nl.offset[begin]);
+    std::size_t n = 0;
+    for (int i = begin; i < end; ++i) {
+      const ElementPos pi = xr[i];
+      for (int k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+        const ElementPos& pj = xr[nl.j[k]];
+        const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z, sum_r = pi.r + pj.r;
+        out[n] = {i, k};
+        n += (dx * dx + dy * dy + dz * dz < sum_r * sum_r) | (nl.active[k] != 0);
+      }
+    }
+    out.resize(n);
+  }
+
+  /// Contact of listed pair k (elements i < j): force on i, −force on j, torques about the
+  /// element centres, rolling friction on both.
+  void pair_contact(int i, int k, Sink& sink) {
+    const int j = nl.j[k];
+    const ElementPos& pi = xr[i];
+    const ElementPos& pj = xr[j];
+    const Eigen::Vector3d d(pi.x - pj.x, pi.y - pj.y, pi.z - pj.z);
+    const double sum_r = pi.r + pj.r;
+    const double d2 = d.squaredNorm();
+    ContactHistory& h = nl.history[k];
+    if (d2 >= sum_r * sum_r && !h.bonded) {  // separated: the history ends
+      h = ContactHistory{};
+      nl.active[k] = 0;
+      return;
+    }
+    const ElementKin& ki = kin[i];
+    const ElementKin& kj = kin[j];
+    const PairLaw& law = sc.materials.law(ki.material, kj.material);
+    const double dist = std::sqrt(d2);
+    const double delta = sum_r - dist;
+    const Eigen::Vector3d n = d * (1.0 / dist);
+    const double li = pi.r - 0.5 * delta, lj = pj.r - 0.5 * delta;  // centre → contact point
+    const ContactKinematics c_kin{n, delta, pi.r * pj.r / sum_r, ki.m * kj.m / (ki.m + kj.m),
+                                  ki.v - kj.v - (li * ki.w + lj * kj.w).cross(n)};
+    const ContactResult c = evaluate_contact(law, c_kin, dt, h);
+    nl.active[k] = c.active || h.bonded;
+    if (!c.active) return;
+    ++sink.contacts;
+    sink.overlap(delta, std::min(pi.r, pj.r));
+    const Eigen::Vector3d nxf = n.cross(c.force);
+    sink.F[i] += c.force;
+    sink.T[i] -= li * nxf;
+    sink.F[j] -= c.force;
+    sink.T[j] -= lj * nxf;
+    if (law.mu_r > 0.0) {
+      sink.T[i] += rolling_torque(law.mu_r, c.fn_magnitude, body_lever(ki, li, n), ki.w_hat, ki.roll_cap2);
+      sink.T[j] += rolling_torque(law.mu_r, c.fn_magnitude, body_lever(kj, lj, -n), kj.w_hat, kj.roll_cap2);
+    }
+  }
+
+  /// Contacts of the collected pairs: Hertz–Mindlin pairs gathered into batches and
+  /// evaluated by the vectorised kernel, JKR pairs one by one (pair_contact); forces and
+  /// torques scattered in the pairs' order.
+  void pair_contacts(const std::vector<PairRef>& pairs, Sink& sink, PairBatch& pb) {
+    const std::size_t np = pairs.size();
+    for (std::size_t start = 0; start < np;) {
+      int n = 0;
+      int lane_i[PairBatch::kSize], lane_k[PairBatch::kSize];
+      for (; start < np && n < PairBatch::kSize; ++start) {
+        const int i = pairs[start].i, k = pairs[start].k, j = nl.j[k];
+        const ElementKin& ki = kin[i];
+        const ElementKin& kj = kin[j];
+        const PairLaw& law = sc.materials.law(ki.material, kj.material);
+        if (law.gamma > 0.0) {
+          pair_contact(i, k, sink);
+          continue;
+        }
+        const ElementPos& pi = xr[i];
+        const ElementPos& pj = xr[j];
+        lane_i[n] = i;
+        lane_k[n] = k;
+        pb.dx[n] = pi.x - pj.x, pb.dy[n] = pi.y - pj.y, pb.dz[n] = pi.z - pj.z;
+        pb.ri[n] = pi.r, pb.rj[n] = pj.r, pb.mi[n] = ki.m, pb.mj[n] = kj.m;
+        pb.dvx[n] = ki.v.x() - kj.v.x(), pb.dvy[n] = ki.v.y() - kj.v.y(), pb.dvz[n] = ki.v.z() - kj.v.z();
+        pb.wix[n] = ki.w.x(), pb.wiy[n] = ki.w.y(), pb.wiz[n] = ki.w.z();
+        pb.wjx[n] = kj.w.x(), pb.wjy[n] = kj.w.y(), pb.wjz[n] = kj.w.z();
+        const Eigen::Vector3d& xi = nl.history[k].xi;
+        pb.xix[n] = xi.x(), pb.xiy[n] = xi.y(), pb.xiz[n] = xi.z();
+        pb.E_star[n] = law.E_star, pb.G_star[n] = law.G_star, pb.beta[n] = law.beta, pb.mu[n] = law.mu;
+        pb.root_st_over_sn[n] = law.root_st_over_sn;
+        pb.law[n] = &law;
+        ++n;
+      }
+      hertz_mindlin_batch(pb, n, dt);
+      for (int c = 0; c < n; ++c) {
+        const int i = lane_i[c], k = lane_k[c], j = nl.j[k];
+        nl.history[k].xi = {pb.xix[c], pb.xiy[c], pb.xiz[c]};
+        nl.active[k] = pb.touching[c] != 0.0;
+        if (!nl.active[k]) continue;
+        ++sink.contacts;
+        sink.overlap(pb.ri[c] + pb.rj[c] - (pb.li[c] + pb.lj[c]), std::min(pb.ri[c], pb.rj[c]));
+        const Eigen::Vector3d f(pb.fx[c], pb.fy[c], pb.fz[c]), nxf(pb.nfx[c], pb.nfy[c], pb.nfz[c]);
+        sink.F[i] += f;
+        sink.T[i] -= pb.li[c] * nxf;
+        sink.F[j] -= f;
+        sink.T[j] -= pb.lj[c] * nxf;
+        const PairLaw& law = *pb.law[c];
+        if (law.mu_r > 0.0) {
+          const Eigen::Vector3d nrm(pb.nx[c], pb.ny[c], pb.nz[c]);
+          const ElementKin& ki = kin[i];
+          const ElementKin& kj = kin[j];
+          sink.T[i] += rolling_torque(law.mu_r, pb.fn[c], body_lever(ki, pb.li[c], nrm), ki.w_hat, ki.roll_cap2);
+          sink.T[j] += rolling_torque(law.mu_r, pb.fn[c], body_lever(kj, pb.lj[c], -nrm), kj.w_hat, kj.roll_cap2);
+        }
+      }
+    }
+  }
+
+  /// Wall contacts of element i (planes, cylinders, meshes).
+  void element_wall_contacts(int i, Sink& sink, std::vector<MeshTouch>& touches, std::vector<MeshContactMemory>& memory) {
+    const ElementPos pi = xr[i];
+    const ElementKin& ki = kin[i];
+    const PairLaw* laws_i = &sc.materials.law(ki.material, 0);
+    Eigen::Vector3d fi = Eigen::Vector3d::Zero(), ti = Eigen::Vector3d::Zero();
+    // element–plane (and cylinder)
+    const Eigen::Vector3d xi(pi.x, pi.y, pi.z);
+    for (int q = plane_cand_offset[i]; q < plane_cand_offset[i + 1]; ++q) {
+      const int p = plane_cand[q];
+      Eigen::Vector3d normal;
+      const double delta = pi.r - planes[p].gap(xi, plane_origin[p], normal);
+      const std::size_t slot = i * planes.size() + p;
+      if (delta <= 0.0) {  // apart: touch the history only if it is in use
+        if (!plane_active[slot]) continue;
+        if (!plane_history[slot].bonded) {
+          plane_history[slot] = ContactHistory{};
+          plane_active[slot] = 0;
+          continue;
+        }
+      }
+      ContactHistory& h = plane_history[slot];
+      const bool in = wall_contact(pi, ki, normal, delta, plane_velocity[p], laws_i[plane_material[p]], h, fi, ti, sink);
+      plane_active[slot] = in || h.bonded;
+    }
+    // element–mesh
+    if (!mesh_candidates[i].empty() || !mesh_memory[i].empty()) {
+      memory.clear();
+      for (std::size_t m = 0; m < meshes.size(); ++m) {
+        const Wall& wall = sc.walls[meshes[m].wall];
+        const Eigen::Vector3d p = xi - mesh_disp[m];
+        touches.clear();
+        for (int key : mesh_candidates[i]) {
+          if (static_cast<std::size_t>(key >> 24) != m) continue;
+          const int f = key & 0xFFFFFF;
+          const ClosestPoint cp = closest_point_on_triangle(wall.mesh, f, p);
+          const double dist = (p - cp.point).norm();
+          if (dist < pi.r + reach && dist > 0.0) touches.push_back({f, cp, dist});
+        }
+        resolve_mesh_touches(wall.mesh, p, touches);
+        const PairLaw& law = laws_i[wall.material];
+        for (const auto& tch : touches) {
+          const long key = (static_cast<long>(m) << 32) | tch.triangle;
+          ContactHistory h;
+          for (const auto& old : mesh_memory[i])
+            if (old.key == key) h = old.history;
+          const double delta = pi.r - tch.distance;
+          if (delta <= 0.0 && !h.bonded) continue;
+          const Eigen::Vector3d n = (p - tch.cp.point) / tch.distance;
+          if (wall_contact(pi, ki, n, delta, mesh_velocity[m], law, h, fi, ti, sink)) memory.push_back({key, h});
+        }
+      }
+      mesh_memory[i] = memory;
+    }
+    sink.F[i] += fi;
+    sink.T[i] += ti;
   }
 
   // This step's wall positions and velocities, computed once per step, not per element.
   std::vector<Eigen::Vector3d> plane_origin, plane_velocity, mesh_disp, mesh_velocity;
+  std::vector<int> plane_material;
 
-  /// `predicted`: v_eval/w_eval are already set (by kick_and_drift).
+  /// `predicted`: the element records are already current (kick_and_drift made them).
   void compute_forces(bool predicted = false) {
-    if (!predicted) predict_velocities();
+    if (!predicted || derived_stale) refresh_all_records();
     plane_origin.resize(planes.size());
     plane_velocity.resize(planes.size());
+    plane_material.resize(planes.size());
     for (std::size_t p = 0; p < planes.size(); ++p) {
       const Motion& mo = sc.walls[planes[p].wall].motion;
       plane_origin[p] = planes[p].point + mo.displacement(t);
       plane_velocity[p] = mo.velocity_at(t);
+      plane_material[p] = sc.walls[planes[p].wall].material;
     }
     mesh_disp.resize(meshes.size());
     mesh_velocity.resize(meshes.size());
@@ -324,147 +615,52 @@ struct Simulation::Impl {
       mesh_disp[m] = mo.displacement(t);
       mesh_velocity[m] = mo.velocity_at(t);
     }
-    const int threads = e.size() > kParallelMin ? omp_get_max_threads() : 1;
+    const bool parallel = e.size() > kParallelMin;
+    const int threads = parallel ? omp_get_max_threads() : 1;
     tf.resize(threads);
     tt.resize(threads);
-    const std::size_t nb = b.size();
+    pair_refs.resize(threads);
+    while (static_cast<int>(batches.size()) < threads) batches.push_back(std::make_unique<PairBatch>());
+    const int ne = static_cast<int>(e.size()), nb = static_cast<int>(b.size());
     std::size_t n_contacts = 0;
     double worst = 0.0;
-#pragma omp parallel reduction(+ : n_contacts) reduction(max : worst) if (e.size() > kParallelMin)
+#pragma omp parallel reduction(+ : n_contacts) reduction(max : worst) if (parallel)
     {
       const int tid = omp_get_thread_num();
-      tf[tid].assign(nb, Eigen::Vector3d::Zero());
-      tt[tid].assign(nb, Eigen::Vector3d::Zero());
+      tf[tid].assign(ne, Eigen::Vector3d::Zero());
+      tt[tid].assign(ne, Eigen::Vector3d::Zero());
+      Sink sink{tf[tid].data(), tt[tid].data()};
+      sink.limit = sc.max_overlap;
       std::vector<MeshTouch> touches;
       std::vector<MeshContactMemory> memory;
+      const int begin = static_cast<int>(static_cast<long>(ne) * tid / threads);
+      const int end = static_cast<int>(static_cast<long>(ne) * (tid + 1) / threads);
+      auto& pairs = pair_refs[tid];
+      collect_pairs(begin, end, pairs);
+      pair_contacts(pairs, sink, *batches[tid]);
+      for (int i = begin; i < end; ++i) element_wall_contacts(i, sink, touches, memory);
+#pragma omp barrier
+      n_contacts += sink.contacts;
+      worst = std::max(worst, sink.worst);
+      // Per body, in a fixed order over threads: gravity + Σ element forces, and the
+      // element torques plus arm × force about the centre of mass.
 #pragma omp for schedule(static)
-      for (int i = 0; i < static_cast<int>(e.size()); ++i) {
-        const int bi = e.body[i];
-        const int mi = b.material[bi];
-        // element–element
-        for (int k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
-          const int j = nl.j[k];
-          const int bj = e.body[j];
-          const PairLaw& law = sc.materials.law(mi, b.material[bj]);
-          const Eigen::Vector3d d = e.x[i] - e.x[j];
-          const double reach_ij = e.r[i] + e.r[j];
-          const double d2 = d.squaredNorm();
-          if (d2 >= reach_ij * reach_ij) {  // most listed pairs: apart, no square root
-            if (!nl.active[k]) continue;    // and no history to touch
-            ContactHistory& h = nl.history[k];
-            if (!h.bonded) {
-              h = ContactHistory{};
-              nl.active[k] = 0;
-              continue;
-            }
+      for (int ib = 0; ib < nb; ++ib) {
+        Eigen::Vector3d f = b.mass[ib] * sc.gravity, tq = Eigen::Vector3d::Zero();
+        for (int k = body_first[ib], last = body_end(ib); k < last; ++k) {
+          Eigen::Vector3d fe = tf[0][k], te = tt[0][k];
+          for (int th = 1; th < threads; ++th) {
+            fe += tf[th][k];
+            te += tt[th][k];
           }
-          ContactHistory& h = nl.history[k];
-          const double dist = std::sqrt(d2);
-          const double delta = reach_ij - dist;
-          ContactKinematics kin;
-          kin.n = d / dist;
-          kin.delta = delta;
-          kin.R_eff = e.r[i] * e.r[j] / (e.r[i] + e.r[j]);
-          kin.m_eff = b.mass[bi] * b.mass[bj] / (b.mass[bi] + b.mass[bj]);
-          const Eigen::Vector3d xc = e.x[i] - (e.r[i] - 0.5 * delta) * kin.n;
-          kin.v_rel = point_velocity(bi, xc) - point_velocity(bj, xc);
-          const ContactResult c = evaluate_contact(law, kin, dt, h);
-          nl.active[k] = c.active || h.bonded;
-          if (!c.active) continue;
-          ++n_contacts;
-          worst = std::max(worst, delta / std::min(e.r[i], e.r[j]));
-          apply(tid, bi, bj, xc, c, law, lever(bi, xc, e.r[i], delta), lever(bj, xc, e.r[j], delta));
+          f += fe;
+          tq += kin[k].has_arm ? Eigen::Vector3d(te + kin[k].arm.cross(fe)) : te;
         }
-        // element–plane
-        for (std::size_t p = 0; p < planes.size(); ++p) {
-          const auto& pw = planes[p];
-          const Eigen::Vector3d rel = e.x[i] - plane_origin[p];
-          Eigen::Vector3d normal = pw.normal;
-          double dist = rel.dot(pw.normal);
-          if (pw.radius > 0.0) {  // inside a cylinder: distance to the mantle, normal inwards
-            const Eigen::Vector3d radial = rel - dist * pw.normal;
-            const double rho = radial.norm();
-            dist = pw.radius - rho;
-            normal = rho > 0.0 ? Eigen::Vector3d(-radial / rho) : Eigen::Vector3d::UnitX();
-          }
-          const double delta = e.r[i] - dist;
-          const std::size_t slot = i * planes.size() + p;
-          if (delta <= 0.0) {  // apart: touch the history only if it is in use
-            if (!plane_active[slot]) continue;
-            if (!plane_history[slot].bonded) {
-              plane_history[slot] = ContactHistory{};
-              plane_active[slot] = 0;
-              continue;
-            }
-          }
-          ContactHistory& h = plane_history[slot];
-          const PairLaw& law = sc.materials.law(mi, sc.walls[pw.wall].material);
-          ContactKinematics kin{normal, delta, e.r[i], b.mass[bi], Eigen::Vector3d::Zero()};
-          const Eigen::Vector3d xc = e.x[i] - (e.r[i] - 0.5 * delta) * kin.n;
-          kin.v_rel = point_velocity(bi, xc) - plane_velocity[p];
-          const ContactResult c = evaluate_contact(law, kin, dt, h);
-          plane_active[slot] = c.active || h.bonded;
-          if (!c.active) continue;
-          ++n_contacts;
-          worst = std::max(worst, delta / e.r[i]);
-          apply(tid, bi, -1, xc, c, law, lever(bi, xc, e.r[i], delta), 0.0);
-        }
-        // element–mesh
-        if (!mesh_candidates[i].empty() || !mesh_memory[i].empty()) {
-          memory.clear();
-          for (std::size_t m = 0; m < meshes.size(); ++m) {
-            const Wall& wall = sc.walls[meshes[m].wall];
-            const Eigen::Vector3d p = e.x[i] - mesh_disp[m];
-            touches.clear();
-            for (int key : mesh_candidates[i]) {
-              if (static_cast<std::size_t>(key >> 24) != m) continue;
-              const int f = key & 0xFFFFFF;
-              const ClosestPoint cp = closest_point_on_triangle(wall.mesh, f, p);
-              const double dist = (p - cp.point).norm();
-              if (dist < e.r[i] + reach && dist > 0.0) touches.push_back({f, cp, dist});
-            }
-            resolve_mesh_touches(wall.mesh, p, touches);
-            const PairLaw& law = sc.materials.law(mi, wall.material);
-            for (const auto& tch : touches) {
-              const long key = (static_cast<long>(m) << 32) | tch.triangle;
-              ContactHistory h;
-              for (const auto& old : mesh_memory[i])
-                if (old.key == key) h = old.history;
-              const double delta = e.r[i] - tch.distance;
-              if (delta <= 0.0 && !h.bonded) continue;
-              ContactKinematics kin;
-              kin.n = (p - tch.cp.point) / tch.distance;
-              kin.delta = delta;
-              kin.R_eff = e.r[i];
-              kin.m_eff = b.mass[bi];
-              const Eigen::Vector3d xc = e.x[i] - (e.r[i] - 0.5 * delta) * kin.n;
-              kin.v_rel = point_velocity(bi, xc) - mesh_velocity[m];
-              const ContactResult c = evaluate_contact(law, kin, dt, h);
-              if (!c.active) continue;
-              memory.push_back({key, h});
-              ++n_contacts;
-              worst = std::max(worst, delta / e.r[i]);
-              apply(tid, bi, -1, xc, c, law, lever(bi, xc, e.r[i], delta), 0.0);
-            }
-          }
-          mesh_memory[i] = memory;
-        }
+        b.force[ib] = f;
+        b.torque[ib] = tq;
       }
     }
     contacts = n_contacts;
-    // Fixed-order reduction over threads, plus gravity.
-    for (std::size_t i = 0; i < nb; ++i) {
-      b.force[i] = b.mass[i] * sc.gravity + tf[0][i];
-      b.torque[i] = tt[0][i];
-    }
-    for (int k = 1; k < threads; ++k) {
-      const Eigen::Vector3d* f = tf[k].data();
-      const Eigen::Vector3d* q = tt[k].data();
-      for (std::size_t i = 0; i < nb; ++i) {
-        b.force[i] += f[i];
-        b.torque[i] += q[i];
-      }
-    }
     if (worst > sc.max_overlap)
       throw Error(fmt::format("dem: blow-up at t = {:.6g} s: an overlap reached {:.0f} % of a sphere radius "
                               "(limit {:.0f} %); the time step {:.3g} s is probably too large for the stiffness, "
@@ -474,59 +670,62 @@ struct Simulation::Impl {
 
   // ---- integration -------------------------------------------------------------------
   /// World angular velocity from angular momentum: ω = R I⁻¹ Rᵀ L.
-  Eigen::Vector3d omega_of(int i, const Eigen::Quaterniond& q, const Eigen::Vector3d& L) const {
-    if (shape_is_sphere[b.shape[i]]) return L / b.inertia[i].x();
+  [[gnu::always_inline]] Eigen::Vector3d omega_of(int i, const Eigen::Quaterniond& q, const Eigen::Vector3d& L) const {
+    if (shape_is_sphere[b.shape[i]]) return L * inv_inertia[i].x();
     const Eigen::Matrix3d R = q.toRotationMatrix();
-    return R * (R.transpose() * L).cwiseQuotient(b.inertia[i]);
+    return R * (R.transpose() * L).cwiseProduct(inv_inertia[i]);
   }
   Eigen::Vector3d omega_of(int i, const Eigen::Quaterniond& q) const { return omega_of(i, q, b.L[i]); }
 
   /// Half kick: v += F h/m, L += τ h, ω from L.
   void kick_body(int i, double h) {
-    b.v[i] += b.force[i] * (h / b.mass[i]);
+    b.v[i] += b.force[i] * (h * inv_mass[i]);
     b.L[i] += b.torque[i] * h;
     b.omega[i] = omega_of(i, b.q[i]);
   }
 
   /// First half kick and drift in one pass over the bodies (x, q and element positions at
-  /// t + dt). Throws if a body's state is no longer finite.
+  /// t + dt, then the element records for the force loop). Throws if a body's state is no
+  /// longer finite.
   void kick_and_drift() {
+    if (derived_stale) refresh_body_constants();
     bodies_changed = false;
     long bad = -1;
-    v_eval.resize(b.size());
-    w_eval.resize(b.size());
-#pragma omp parallel for schedule(static) if (b.size() > kParallelMin) reduction(max : bad)
+    double disp2 = 0.0;
+    const bool track = nl.ref_x.size() == e.size();
+#pragma omp parallel for schedule(static) if (b.size() > kParallelMin) reduction(max : bad, disp2)
     for (int i = 0; i < static_cast<int>(b.size()); ++i) {
       kick_body(i, 0.5 * dt);
       b.x[i] += b.v[i] * dt;
       if (!b.x[i].allFinite() || !b.v[i].allFinite()) bad = std::max(bad, static_cast<long>(i));
+      const int first = body_first[i];
       if (shape_is_sphere[b.shape[i]]) {
         // ω is constant over the step for isotropic inertia; q̇ = ½ (0, ω) q to first order
         // (a sphere's orientation only labels it, and this needs no trigonometry).
         const Eigen::Quaterniond w(0.0, 0.5 * dt * b.omega[i].x(), 0.5 * dt * b.omega[i].y(), 0.5 * dt * b.omega[i].z());
         b.q[i].coeffs() += (w * b.q[i]).coeffs();
-        b.q[i].normalize();
-        e.x[body_first[i]] = b.x[i];
-        predict_velocity(i);
-        continue;
+        b.q[i].coeffs() *= 1.0 / b.q[i].coeffs().norm();
+        e.x[first] = b.x[i];
+      } else {
+        // Midpoint rule: orientation at t + dt/2 gives ω for the full rotation.
+        const Eigen::Quaterniond q_half = (rotation_quaternion(b.omega[i] * (0.5 * dt)) * b.q[i]).normalized();
+        const Eigen::Vector3d w_half = omega_of(i, q_half);
+        b.q[i] = (rotation_quaternion(w_half * dt) * b.q[i]).normalized();
+        b.omega[i] = omega_of(i, b.q[i]);
+        const Eigen::Matrix3d R = b.q[i].toRotationMatrix();
+        const auto& s = sc.shapes[b.shape[i]];
+        for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k) e.x[first + k] = b.x[i] + R * s.spheres[k].centre;
       }
-      // Midpoint rule: orientation at t + dt/2 gives ω for the full rotation.
-      const Eigen::Quaterniond q_half = (rotation_quaternion(b.omega[i] * (0.5 * dt)) * b.q[i]).normalized();
-      const Eigen::Vector3d w_half = omega_of(i, q_half);
-      b.q[i] = (rotation_quaternion(w_half * dt) * b.q[i]).normalized();
-      b.omega[i] = omega_of(i, b.q[i]);
-      const Eigen::Matrix3d R = b.q[i].toRotationMatrix();
-      const auto& s = sc.shapes[b.shape[i]];
-      for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k)
-        e.x[body_first[i] + k] = b.x[i] + R * s.spheres[k].centre;
-      predict_velocity(i);
+      if (track)
+        for (int k = first, last = body_end(i); k < last; ++k) disp2 = std::max(disp2, (e.x[k] - nl.ref_x[k]).squaredNorm());
+      refresh_records(i);
     }
+    max_disp2 = track ? disp2 : HUGE_VAL;
     if (bad >= 0)
       throw Error(fmt::format("dem: blow-up at t = {:.6g} s: body {} has a non-finite position or velocity; "
                               "the time step {:.3g} s is probably too large for the stiffness",
                               t + dt, b.id[bad], dt));
   }
-
   void remove_escaped() {
     if (!sc.domain) return;
     std::vector<char> gone(b.size(), 0);
@@ -700,6 +899,7 @@ const BodyState& Simulation::bodies() const { return impl_->b; }
 const ElementState& Simulation::elements() const { return impl_->e; }
 const RunStats& Simulation::stats() const { return impl_->stats; }
 std::size_t Simulation::contact_count() const { return impl_->contacts; }
+std::size_t Simulation::neighbour_pairs() const { return impl_->nl.pairs(); }
 
 bool Simulation::factories_done() const {
   const auto& sc = impl_->sc;
@@ -743,7 +943,7 @@ Eigen::Vector3d Simulation::angular_momentum() const {
 // ---- checkpoint ----------------------------------------------------------------------
 namespace {
 
-constexpr char kMagic[8] = {'P', 'B', 'D', 'E', 'M', 'C', 'K', '3'};
+constexpr char kMagic[8] = {'P', 'B', 'D', 'E', 'M', 'C', 'K', '4'};
 
 /// Binary archive writer/reader with one interface, so save and load list the state once.
 struct OutArchive {
@@ -820,6 +1020,7 @@ void archive_state(Archive& ar, State& m, std::string& rng_text) {
   ar.nested(m.mesh_candidates);
   ar.nested(m.mesh_memory);
   ar.vec(m.mesh_ref_disp);
+  ar.vec(m.plane_cand_offset), ar.vec(m.plane_cand), ar.vec(m.plane_ref_disp);
   ar.vec(m.factories);
   ar.text(rng_text);
   ar.scalar(m.contacts);
@@ -856,10 +1057,12 @@ void Simulation::load_checkpoint(const std::filesystem::path& path) {
   const std::size_t n = m.e.size();
   bool ok = m.mesh_candidates.size() == n && m.mesh_memory.size() == n && m.plane_history.size() == n * m.planes.size() &&
             m.nl.offset.size() == n + 1 && m.mesh_ref_disp.size() == m.meshes.size() &&
+            m.plane_cand_offset.size() == n + 1 && m.plane_ref_disp.size() == m.planes.size() &&
             m.factories.size() == m.sc.factories.size();
   for (const auto s : m.b.shape) ok = ok && s >= 0 && s < static_cast<int>(m.sc.shapes.size());
   if (!ok) throw Error(fmt::format("dem: checkpoint '{}' does not match this scenario", path.string()));
   m.pending_new_to_old.clear();
+  m.derived_stale = true;
 }
 
 }  // namespace pb::dem

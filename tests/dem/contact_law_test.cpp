@@ -91,9 +91,11 @@ TEST(ContactLaw, JkrCurveAtSampledPoints) {
 
 TEST(ContactLaw, RollingTorqueOpposesSpin) {
   const Eigen::Vector3d w(0, 3, 0);
-  const auto t = rolling_torque(0.05, 2.0, 1e-3, w);
+  const auto t = rolling_torque(0.05, 2.0, 1e-3, spin_direction(w));
   EXPECT_NEAR(t.y(), -0.05 * 2.0 * 1e-3, 1e-18);
-  EXPECT_EQ(rolling_torque(0.05, 2.0, 1e-3, Eigen::Vector3d::Zero()), Eigen::Vector3d::Zero());
+  EXPECT_NEAR(t.x(), 0.0, 1e-30);
+  EXPECT_NEAR(rolling_torque(0.05, 2.0, 1e-3, spin_direction(w), 4e-10).y(), -2e-5, 1e-18);  // capped at √4e-10
+  EXPECT_EQ(rolling_torque(0.05, 2.0, 1e-3, spin_direction(Eigen::Vector3d::Zero())), Eigen::Vector3d::Zero());
 }
 
 }  // namespace

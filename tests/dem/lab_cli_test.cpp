@@ -46,7 +46,7 @@ TEST(LabCli, SmallHeapConservesMassAndHasASlope) {
                                           "heap:\n"
                                           "  box: {width: 0.05, depth: 0.016, height: 0.04, material: perspex}\n"
                                           "  funnel: {top_diameter: 0.035, outlet_diameter: 0.013, stem_length: 0.004, outlet_height: 0.03}\n"
-                                          "  feed: [{shape: bead, material: glass, mass_rate: 0.03, total_mass: 0.002}]\n"
+                                          "  feed: [{shape: bead, material: glass, mass_rate: 0.06, total_mass: 0.006}]\n"
                                           "  settle: {speed: 0.01, time: 0.05}\n"
                                           "  max_time: 3\n");
   std::string err;
@@ -54,10 +54,11 @@ TEST(LabCli, SmallHeapConservesMassAndHasASlope) {
   const auto r = read_json(dir / "out" / "heap.json");
   const double bead = 2500 * 4.0 / 3.0 * M_PI * 1e-9;
   const long n = r["run"]["inserted"].get<long>();
-  EXPECT_EQ(n, static_cast<long>(std::floor(0.002 / bead + 1e-9)));  // the factory stops at total_mass
+  EXPECT_EQ(n, static_cast<long>(std::floor(0.006 / bead + 1e-9)));  // the factory stops at total_mass
   EXPECT_EQ(r["run"]["lost"].get<long>(), 0);
   EXPECT_NEAR(r["heap_mass"].get<double>(), n * bead, 1e-12);  // everything ends in the box
   EXPECT_TRUE(r["settled"].get<bool>());
+  // ~570 beads: fewer (190) gave slopes between 4° and 17° by seed, too few for a slope.
   EXPECT_GT(r["angle_of_repose_fit_deg"].get<double>(), 10.0);  // frictional beads form a heap ...
   EXPECT_LT(r["angle_of_repose_fit_deg"].get<double>(), 45.0);  // ... and not a column
   EXPECT_GT(r["discharge"]["discharge_time"].get<double>(), 0.0);

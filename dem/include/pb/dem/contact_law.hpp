@@ -3,6 +3,7 @@
 /// Coulomb friction, constant directional rolling friction, and Hertz–Mindlin with JKR.
 /// Pure functions: no allocation, logging or throwing. SI units throughout.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -76,17 +77,62 @@ struct ContactResult {
   bool active = false;
 };
 
+/// The part of a contact common to Hertz and JKR once the contact radius a and the elastic
+/// normal force F_el are known:
+///  - normal: F_n = F_el + 2√(5/6) β √(S_n m*) v_n, S_n = 2E* a, no clipping of the tensile
+///    end of the damped force: this reproduces the input restitution exactly, independent
+///    of impact speed;
+///  - tangential: the spring ξ is rotated into the current contact plane keeping its length,
+///    then ξ += v_t dt; F_t = −S_t ξ + 2√(5/6) β √(S_t m*) v_t, S_t = 8G* a, capped at μ F_cap
+///    (F_cap = |F_n|, or for JKR the repulsive part 4E*a³/3R*), with ξ reset to the cap.
+/// Plain doubles and selects instead of branches, so that the engine's batch loop vectorises
+/// it; evaluate_contact() uses the same code for single contacts. Returns F_n (signed along
+/// n); writes F_t, ξ and F_cap (the |F_n| rolling friction uses).
+/// The law's constants come as scalars (E*, G*, β, μ, √(S_t/S_n)).
+template <bool kJkr>
+[[gnu::always_inline]] inline double contact_normal_tangential(double E_star, double G_star, double beta, double mu,
+                                                              double root_st_over_sn, double a, double fn_el,
+                                                              double f_rep, double m_eff, double dt, const double n[3],
+                                                              const double v[3], double xi[3], double ft[3],
+                                                              double& f_cap) {
+  const double vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+  const double sn = 2.0 * E_star * a;
+  const double sqrt_sn_m = std::sqrt(sn * m_eff);
+  const double fn = fn_el + 2.0 * kSqrt5over6 * beta * sqrt_sn_m * vn;
+  const double vt[3] = {v[0] - vn * n[0], v[1] - vn * n[1], v[2] - vn * n[2]};
+  // Spring history: rotate into the current tangent plane keeping its length, then add.
+  const double xi_len2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
+  const double xn = xi[0] * n[0] + xi[1] * n[1] + xi[2] * n[2];
+  const double proj2 = xi_len2 - xn * xn;
+  const double keep = std::sqrt(proj2 > 0.0 ? xi_len2 / proj2 : 1.0);
+  const double st = 8.0 * G_star * a;
+  // √(S_t m*) = √(4G*/E*) √(S_n m*): one square root serves both dampers.
+  const double ct = 2.0 * kSqrt5over6 * beta * root_st_over_sn * sqrt_sn_m;
+  double ft2 = 0.0;
+  for (int d = 0; d < 3; ++d) {
+    xi[d] = (xi[d] - xn * n[d]) * keep + vt[d] * dt;
+    ft[d] = -st * xi[d] + ct * vt[d];
+    ft2 += ft[d] * ft[d];
+  }
+  f_cap = kJkr ? f_rep : std::abs(fn);
+  const double cap = mu * f_cap;
+  const bool slide = ft2 > cap * cap;
+  const double scale = slide ? cap / std::sqrt(ft2) : 1.0;
+  for (int d = 0; d < 3; ++d) {
+    ft[d] *= scale;
+    xi[d] = slide ? (st > 0.0 ? -ft[d] / st : 0.0) : xi[d];
+  }
+  return fn;
+}
+
 /// One contact evaluation. `history` is updated in place (spring increment, projection
-/// into the current contact plane, Coulomb reset, JKR bond state).
-///  - normal: elastic Hertz (or JKR) + damping 2√(5/6) β √(S_n m*) v_n, S_n = 2E* a
-///    (a = √(R*δ) for Hertz), no clipping of the tensile end of the damped force: this
-///    reproduces the input restitution exactly, independent of impact speed;
-///  - tangential: F_t = −S_t ξ + 2√(5/6) β √(S_t m*) v_t, S_t = 8G* a, capped at μ|F_n|
-///    (μ times the repulsive Hertz part 4E*a³/3R* for JKR), with ξ reset to the cap.
-inline ContactResult evaluate_contact(const PairLaw& law, const ContactKinematics& k, double dt,
-                                      ContactHistory& history) {
+/// into the current contact plane, Coulomb reset, JKR bond state); the law is that of
+/// contact_normal_tangential() on Hertz (a = √(R*δ), F_el = 4/3 E* √R* δ^{3/2}) or JKR.
+[[gnu::always_inline]] inline ContactResult evaluate_contact(const PairLaw& law, const ContactKinematics& k,
+                                                            double dt, ContactHistory& history) {
   ContactResult out;
-  double a, fn_el, f_rep;
+  const double n[3] = {k.n.x(), k.n.y(), k.n.z()}, v[3] = {k.v_rel.x(), k.v_rel.y(), k.v_rel.z()};
+  double ft[3], fn;
   if (law.gamma > 0.0) {
     const double delta_c = jkr_break_overlap(k.R_eff, law.E_star, law.gamma);
     if (k.delta >= 0.0) history.bonded = true;
@@ -94,58 +140,42 @@ inline ContactResult evaluate_contact(const PairLaw& law, const ContactKinematic
       history = ContactHistory{};
       return out;
     }
-    a = jkr_contact_radius(k.delta, k.R_eff, law.E_star, law.gamma);
-    fn_el = jkr_force(a, k.R_eff, law.E_star, law.gamma);
-    f_rep = 4.0 * law.E_star * a * a * a / (3.0 * k.R_eff);
+    const double a = jkr_contact_radius(k.delta, k.R_eff, law.E_star, law.gamma);
+    const double f_rep = 4.0 * law.E_star * a * a * a / (3.0 * k.R_eff);
+    fn = contact_normal_tangential<true>(law.E_star, law.G_star, law.beta, law.mu, law.root_st_over_sn, a, jkr_force(a, k.R_eff, law.E_star, law.gamma), f_rep, k.m_eff, dt, n,
+                                         v, history.xi.data(), ft, out.fn_magnitude);
   } else {
     if (k.delta <= 0.0) {
       history = ContactHistory{};
       return out;
     }
-    a = std::sqrt(k.R_eff * k.delta);
-    fn_el = 4.0 / 3.0 * law.E_star * a * k.delta;  // = 4/3 E* √R* δ^{3/2}
-    f_rep = fn_el;
+    const double a = std::sqrt(k.R_eff * k.delta);
+    const double fn_el = 4.0 / 3.0 * law.E_star * a * k.delta;  // = 4/3 E* √R* δ^{3/2}
+    fn = contact_normal_tangential<false>(law.E_star, law.G_star, law.beta, law.mu, law.root_st_over_sn, a, fn_el,
+                                          fn_el, k.m_eff, dt, n, v, history.xi.data(), ft, out.fn_magnitude);
   }
   out.active = true;
-  const double vn = k.v_rel.dot(k.n);
-  const double sn = 2.0 * law.E_star * a;
-  const double sqrt_sn_m = std::sqrt(sn * k.m_eff);
-  const double fn = fn_el + 2.0 * kSqrt5over6 * law.beta * sqrt_sn_m * vn;
-  const Eigen::Vector3d vt = k.v_rel - vn * k.n;
-  // Spring history: rotate into the current tangent plane keeping its length, then add.
-  const double xi_len2 = history.xi.squaredNorm();
-  if (xi_len2 > 0.0) {
-    const double xn = history.xi.dot(k.n);
-    history.xi -= xn * k.n;
-    const double proj2 = xi_len2 - xn * xn;
-    if (proj2 > 0.0) history.xi *= std::sqrt(xi_len2 / proj2);
-  }
-  history.xi += vt * dt;
-  const double st = 8.0 * law.G_star * a;
-  // √(S_t m*) = √(4G*/E*) √(S_n m*): one square root serves both dampers.
-  Eigen::Vector3d ft = -st * history.xi + 2.0 * kSqrt5over6 * law.beta * law.root_st_over_sn * sqrt_sn_m * vt;
-  const double cap = law.mu * std::abs(law.gamma > 0.0 ? f_rep : fn);
-  const double ft_len = ft.norm();
-  if (ft_len > cap) {
-    ft *= cap / ft_len;
-    history.xi = st > 0.0 ? Eigen::Vector3d(-ft / st) : Eigen::Vector3d::Zero();
-  }
-  out.force = fn * k.n + ft;
-  out.fn_magnitude = std::abs(law.gamma > 0.0 ? f_rep : fn);
+  out.force = fn * k.n + Eigen::Vector3d(ft[0], ft[1], ft[2]);
   return out;
 }
 
 /// Rolling friction torque on body i (EDEM constant directional model):
-/// τ = −μ_r |F_n| R_i ω̂_i, R_i = distance of the contact point from i's centre; its
-/// magnitude is limited to √max_magnitude2 (the engine passes (|L|/dt)² so that the torque
-/// cannot reverse the spin within a step). One square root.
-inline Eigen::Vector3d rolling_torque(double mu_r, double fn, double lever, const Eigen::Vector3d& omega,
-                                      double max_magnitude2 = HUGE_VAL) {
-  const double w2 = omega.squaredNorm();
-  if (mu_r <= 0.0 || w2 == 0.0) return Eigen::Vector3d::Zero();
+/// τ = −μ_r |F_n| R_i ω̂_i, R_i = distance of the contact point from i's centre, ω̂_i = ω_i/|ω_i|
+/// (zero when not spinning; the engine computes it once per body and step). The magnitude is
+/// limited to √max_magnitude2 (the engine passes (|L|/dt)² so the torque cannot reverse the
+/// spin within a step; squares keep the square root off the common path).
+[[gnu::always_inline]] inline Eigen::Vector3d rolling_torque(double mu_r, double fn, double lever,
+                                                            const Eigen::Vector3d& omega_hat,
+                                                            double max_magnitude2 = HUGE_VAL) {
   double mag = mu_r * fn * lever;
   if (mag * mag > max_magnitude2) mag = std::sqrt(max_magnitude2);
-  return (-mag / std::sqrt(w2)) * omega;
+  return -mag * omega_hat;
+}
+
+/// ω/|ω|, zero for ω = 0.
+inline Eigen::Vector3d spin_direction(const Eigen::Vector3d& omega) {
+  const double w2 = omega.squaredNorm();
+  return w2 > 0.0 ? Eigen::Vector3d(omega / std::sqrt(w2)) : Eigen::Vector3d::Zero();
 }
 
 }  // namespace pb::dem

@@ -68,6 +68,8 @@ class Simulation {
   Eigen::Vector3d angular_momentum() const;
   /// Number of active sphere–sphere and sphere–wall contacts after the last step.
   std::size_t contact_count() const;
+  /// Number of element pairs in the neighbour list (within r_i + r_j + skin at its build).
+  std::size_t neighbour_pairs() const;
   /// True once every factory has inserted all it will (count reached, or no further body
   /// fits under total_mass).
   bool factories_done() const;
