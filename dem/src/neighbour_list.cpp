@@ -45,11 +45,10 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
     std::vector<int> fill(start.begin(), start.end() - 1);
     for (int i = 0; i < n; ++i) items[fill[cid[i]]++] = i;  // stable: rows stay ordered
   }
-  std::vector<std::vector<int>> rows(n);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (int i = 0; i < n; ++i) {
+  // Two passes over the same cells: count each row, then fill the CSR arrays in place
+  // (no per-row allocations, which contend in malloc across threads).
+  auto visit = [&](int i, auto&& emit) {
     const long cx = cell_of(x[i], 0), cy = cell_of(x[i], 1), cz = cell_of(x[i], 2);
-    auto& row = rows[i];
     for (long dz = -1; dz <= 1; ++dz)
       for (long dy = -1; dy <= 1; ++dy)
         for (long dx = -1; dx <= 1; ++dx) {
@@ -60,18 +59,28 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
             const int q = items[k];
             if (q <= i || body[q] == body[i]) continue;
             const double lim = r[i] + r[q] + reach;
-            if ((x[q] - x[i]).squaredNorm() < lim * lim) row.push_back(q);
+            if ((x[q] - x[i]).squaredNorm() < lim * lim) emit(q);
           }
         }
-    std::sort(row.begin(), row.end());
+  };
+#pragma omp parallel for schedule(dynamic, 256)
+  for (int i = 0; i < n; ++i) {
+    int count = 0;
+    visit(i, [&](int) { ++count; });
+    offset[i + 1] = count;
   }
-  for (int i = 0; i < n; ++i) offset[i + 1] = offset[i] + static_cast<int>(rows[i].size());
+  for (int i = 0; i < n; ++i) offset[i + 1] += offset[i];
   j.resize(offset[n]);
   history.assign(offset[n], ContactHistory{});
   active.assign(offset[n], 0);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (int i = 0; i < n; ++i) {
+    int* out = j.data() + offset[i];
+    visit(i, [&](int q) { *out++ = q; });
+    std::sort(j.begin() + offset[i], j.begin() + offset[i + 1]);
+  }
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
-    std::copy(rows[i].begin(), rows[i].end(), j.begin() + offset[i]);
     const int oi = i < static_cast<int>(new_to_old.size()) ? new_to_old[i] : -1;
     if (oi < 0 || oi + 1 >= static_cast<int>(old.offset.size())) continue;
     const auto row_begin = old.j.begin() + old.offset[oi], row_end = old.j.begin() + old.offset[oi + 1];

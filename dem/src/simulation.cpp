@@ -78,7 +78,8 @@ struct alignas(64) ElementKin {
   double m;               ///< body mass
   double roll_cap2;       ///< (|L|/dt)²: the largest rolling torque that cannot reverse the spin, squared
   int material;
-  bool has_arm;           ///< a clump element (the lever needs a square root)
+  int has_arm;            ///< 1 for a clump element (the lever needs a square root); int, not bool:
+                          ///< a byte store would make the compiler reload every array pointer
 };
 
 /// A listed pair: element i and its index k in the neighbour list.
@@ -423,14 +424,21 @@ struct Simulation::Impl {
   /// broken by a mispredicted branch for every listed pair that is apart.
   void collect_pairs(int begin, int end, std::vector<PairRef>& out) const {
     out.resize(nl.offset[end] - nl.offset[begin]);
+    // Raw pointers: the compiler may then keep them in registers (a byte store could alias
+    // a vector's own pointers, so operator[] reloads them).
+    const ElementPos* __restrict x = xr.data();
+    const int* __restrict offset = nl.offset.data();
+    const int* __restrict partner = nl.j.data();
+    const std::uint8_t* __restrict active = nl.active.data();
+    PairRef* __restrict o = out.data();
     std::size_t n = 0;
     for (int i = begin; i < end; ++i) {
-      const ElementPos pi = xr[i];
-      for (int k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
-        const ElementPos& pj = xr[nl.j[k]];
+      const ElementPos pi = x[i];
+      for (int k = offset[i], stop = offset[i + 1]; k < stop; ++k) {
+        const ElementPos& pj = x[partner[k]];
         const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z, sum_r = pi.r + pj.r;
-        out[n] = {i, k};
-        n += (dx * dx + dy * dy + dz * dz < sum_r * sum_r) | (nl.active[k] != 0);
+        o[n] = {i, k};
+        n += (dx * dx + dy * dy + dz * dz < sum_r * sum_r) | (active[k] != 0);
       }
     }
     out.resize(n);
@@ -480,21 +488,28 @@ struct Simulation::Impl {
   /// evaluated by the vectorised kernel, JKR pairs one by one (pair_contact); forces and
   /// torques scattered in the pairs' order.
   void pair_contacts(const std::vector<PairRef>& pairs, Sink& sink, PairBatch& pb) {
+    const ElementPos* __restrict x = xr.data();
+    const ElementKin* __restrict ek = kin.data();
+    const int* __restrict partner = nl.j.data();
+    ContactHistory* __restrict hist = nl.history.data();
+    std::uint8_t* __restrict active = nl.active.data();
+    Eigen::Vector3d* __restrict F = sink.F;
+    Eigen::Vector3d* __restrict T = sink.T;
     const std::size_t np = pairs.size();
     for (std::size_t start = 0; start < np;) {
       int n = 0;
       int lane_i[PairBatch::kSize], lane_k[PairBatch::kSize];
       for (; start < np && n < PairBatch::kSize; ++start) {
-        const int i = pairs[start].i, k = pairs[start].k, j = nl.j[k];
-        const ElementKin& ki = kin[i];
-        const ElementKin& kj = kin[j];
+        const int i = pairs[start].i, k = pairs[start].k, j = partner[k];
+        const ElementKin& ki = ek[i];
+        const ElementKin& kj = ek[j];
         const PairLaw& law = sc.materials.law(ki.material, kj.material);
         if (law.gamma > 0.0) {
           pair_contact(i, k, sink);
           continue;
         }
-        const ElementPos& pi = xr[i];
-        const ElementPos& pj = xr[j];
+        const ElementPos& pi = x[i];
+        const ElementPos& pj = x[j];
         lane_i[n] = i;
         lane_k[n] = k;
         pb.dx[n] = pi.x - pj.x, pb.dy[n] = pi.y - pj.y, pb.dz[n] = pi.z - pj.z;
@@ -502,7 +517,7 @@ struct Simulation::Impl {
         pb.dvx[n] = ki.v.x() - kj.v.x(), pb.dvy[n] = ki.v.y() - kj.v.y(), pb.dvz[n] = ki.v.z() - kj.v.z();
         pb.wix[n] = ki.w.x(), pb.wiy[n] = ki.w.y(), pb.wiz[n] = ki.w.z();
         pb.wjx[n] = kj.w.x(), pb.wjy[n] = kj.w.y(), pb.wjz[n] = kj.w.z();
-        const Eigen::Vector3d& xi = nl.history[k].xi;
+        const Eigen::Vector3d& xi = hist[k].xi;
         pb.xix[n] = xi.x(), pb.xiy[n] = xi.y(), pb.xiz[n] = xi.z();
         pb.E_star[n] = law.E_star, pb.G_star[n] = law.G_star, pb.beta[n] = law.beta, pb.mu[n] = law.mu;
         pb.root_st_over_sn[n] = law.root_st_over_sn;
@@ -511,24 +526,25 @@ struct Simulation::Impl {
       }
       hertz_mindlin_batch(pb, n, dt);
       for (int c = 0; c < n; ++c) {
-        const int i = lane_i[c], k = lane_k[c], j = nl.j[k];
-        nl.history[k].xi = {pb.xix[c], pb.xiy[c], pb.xiz[c]};
-        nl.active[k] = pb.touching[c] != 0.0;
-        if (!nl.active[k]) continue;
+        const int i = lane_i[c], k = lane_k[c], j = partner[k];
+        hist[k].xi = {pb.xix[c], pb.xiy[c], pb.xiz[c]};
+        const bool touching = pb.touching[c] != 0.0;
+        active[k] = touching;
+        if (!touching) continue;
         ++sink.contacts;
         sink.overlap(pb.ri[c] + pb.rj[c] - (pb.li[c] + pb.lj[c]), std::min(pb.ri[c], pb.rj[c]));
         const Eigen::Vector3d f(pb.fx[c], pb.fy[c], pb.fz[c]), nxf(pb.nfx[c], pb.nfy[c], pb.nfz[c]);
-        sink.F[i] += f;
-        sink.T[i] -= pb.li[c] * nxf;
-        sink.F[j] -= f;
-        sink.T[j] -= pb.lj[c] * nxf;
+        F[i] += f;
+        T[i] -= pb.li[c] * nxf;
+        F[j] -= f;
+        T[j] -= pb.lj[c] * nxf;
         const PairLaw& law = *pb.law[c];
         if (law.mu_r > 0.0) {
           const Eigen::Vector3d nrm(pb.nx[c], pb.ny[c], pb.nz[c]);
-          const ElementKin& ki = kin[i];
-          const ElementKin& kj = kin[j];
-          sink.T[i] += rolling_torque(law.mu_r, pb.fn[c], body_lever(ki, pb.li[c], nrm), ki.w_hat, ki.roll_cap2);
-          sink.T[j] += rolling_torque(law.mu_r, pb.fn[c], body_lever(kj, pb.lj[c], -nrm), kj.w_hat, kj.roll_cap2);
+          const ElementKin& ki = ek[i];
+          const ElementKin& kj = ek[j];
+          T[i] += rolling_torque(law.mu_r, pb.fn[c], body_lever(ki, pb.li[c], nrm), ki.w_hat, ki.roll_cap2);
+          T[j] += rolling_torque(law.mu_r, pb.fn[c], body_lever(kj, pb.lj[c], -nrm), kj.w_hat, kj.roll_cap2);
         }
       }
     }
@@ -596,6 +612,22 @@ struct Simulation::Impl {
   std::vector<Eigen::Vector3d> plane_origin, plane_velocity, mesh_disp, mesh_velocity;
   std::vector<int> plane_material;
 
+  /// First element of thread `tid`'s share of the contact loop: shares of equal work,
+  /// counted as listed pairs plus one per element (walls, records), so that the denser
+  /// bottom of a bed does not leave one thread waiting for the other.
+  int partition_start(int tid, int threads) const {
+    const int ne = static_cast<int>(e.size());
+    if (tid >= threads) return ne;
+    const long total = nl.offset[ne] + static_cast<long>(ne), target = total * tid / threads;
+    int lo = 0, hi = ne;  // first i with offset[i] + i >= target
+    while (lo < hi) {
+      const int mid = (lo + hi) / 2;
+      if (nl.offset[mid] + static_cast<long>(mid) < target) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
+  }
+
   /// `predicted`: the element records are already current (kick_and_drift made them).
   void compute_forces(bool predicted = false) {
     if (!predicted || derived_stale) refresh_all_records();
@@ -633,8 +665,7 @@ struct Simulation::Impl {
       sink.limit = sc.max_overlap;
       std::vector<MeshTouch> touches;
       std::vector<MeshContactMemory> memory;
-      const int begin = static_cast<int>(static_cast<long>(ne) * tid / threads);
-      const int end = static_cast<int>(static_cast<long>(ne) * (tid + 1) / threads);
+      const int begin = partition_start(tid, threads), end = partition_start(tid + 1, threads);
       auto& pairs = pair_refs[tid];
       collect_pairs(begin, end, pairs);
       pair_contacts(pairs, sink, *batches[tid]);
