@@ -126,6 +126,9 @@ int bench_pour(const PourArgs& a) {
     fmt::print("{:>8} {:>10} {:>10} {:>14.0f} {:>14.3g} {:>12.0f}   ({:.2f}x the first row; slowest block {:.3g})\n", th,
                sim.elements().size(), sim.contact_count(), a.steps / best, rate, bytes, rate / base,
                a.steps * static_cast<double>(sim.elements().size()) / worst);
+    std::string blocks;
+    for (double sec : seconds) blocks += fmt::format(" {:.3g}", a.steps * static_cast<double>(sim.elements().size()) / sec);
+    fmt::print("{:>8} blocks (sphere-steps/s):{}\n", "", blocks);
     const long builds = sim.stats().neighbour_builds - builds0;
     fmt::print("{:>8} {} listed pairs ({:.2f} per sphere), a neighbour-list build every {:.0f} steps\n", "",
                sim.neighbour_pairs(), static_cast<double>(sim.neighbour_pairs()) / sim.elements().size(),

@@ -3,7 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <memory>
 #include <numbers>
+#include <random>
+
+#include "pair_batch.hpp"
 
 namespace {
 using namespace pb::dem;
@@ -96,6 +101,65 @@ TEST(ContactLaw, RollingTorqueOpposesSpin) {
   EXPECT_NEAR(t.x(), 0.0, 1e-30);
   EXPECT_NEAR(rolling_torque(0.05, 2.0, 1e-3, spin_direction(w), 4e-10).y(), -2e-5, 1e-18);  // capped at √4e-10
   EXPECT_EQ(rolling_torque(0.05, 2.0, 1e-3, spin_direction(Eigen::Vector3d::Zero())), Eigen::Vector3d::Zero());
+}
+
+// The engine's vectorised batch kernel is the same law as evaluate_contact(), lane by lane:
+// random pairs (touching and apart, sticking and sliding, with and without a spring history).
+TEST(ContactLaw, BatchKernelMatchesEvaluateContact) {
+  Interaction in;
+  in.restitution = 0.4;
+  in.friction = 0.3;
+  const Material m{"m", 2500.0, 1e7, 0.25};
+  const PairLaw law = make_pair_law(m, m, in);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto vec = [&](double s) { return Eigen::Vector3d(s * u(rng), s * u(rng), s * u(rng)); };
+  auto batch = std::make_unique<PairBatch>();
+  PairBatch& b = *batch;
+  const int n = 50;  // not a multiple of the vector width: the scalar tail too
+  const double dt = 1e-6;
+  std::vector<ContactHistory> hist(n);
+  std::vector<Eigen::Vector3d> d(n), dv(n), wi(n), wj(n);
+  std::vector<double> ri(n), rj(n), mi(n), mj(n);
+  for (int c = 0; c < n; ++c) {
+    ri[c] = 5e-4 * (1 + 0.5 * u(rng)), rj[c] = 5e-4 * (1 + 0.5 * u(rng));
+    mi[c] = 1e-6 * (1.5 + u(rng)), mj[c] = 1e-6 * (1.5 + u(rng));
+    const double gap = (c % 5 == 0 ? 1e-5 : -2e-5) * (1.2 + u(rng));  // every fifth pair apart
+    d[c] = (ri[c] + rj[c] + gap) * vec(1.0).normalized();
+    dv[c] = vec(c % 2 ? 0.5 : 1e-3), wi[c] = vec(100), wj[c] = vec(100);  // fast pairs slide, slow ones stick
+    if (c % 3) hist[c].xi = vec(1e-6);
+    b.dx[c] = d[c].x(), b.dy[c] = d[c].y(), b.dz[c] = d[c].z(), b.ri[c] = ri[c], b.rj[c] = rj[c], b.mi[c] = mi[c], b.mj[c] = mj[c];
+    b.dvx[c] = dv[c].x(), b.dvy[c] = dv[c].y(), b.dvz[c] = dv[c].z();
+    b.wix[c] = wi[c].x(), b.wiy[c] = wi[c].y(), b.wiz[c] = wi[c].z(), b.wjx[c] = wj[c].x(), b.wjy[c] = wj[c].y(), b.wjz[c] = wj[c].z();
+    b.xix[c] = hist[c].xi.x(), b.xiy[c] = hist[c].xi.y(), b.xiz[c] = hist[c].xi.z();
+    b.E_star[c] = law.E_star, b.G_star[c] = law.G_star, b.beta[c] = law.beta, b.mu[c] = law.mu;
+    b.root_st_over_sn[c] = law.root_st_over_sn;
+  }
+  hertz_mindlin_batch(b, n, dt);
+  int touching = 0, sliding = 0;
+  for (int c = 0; c < n; ++c) {
+    const double dist = d[c].norm(), delta = ri[c] + rj[c] - dist;
+    const Eigen::Vector3d nrm = d[c] / dist;
+    const double li = ri[c] - 0.5 * delta, lj = rj[c] - 0.5 * delta;
+    const ContactKinematics k{nrm, delta, ri[c] * rj[c] / (ri[c] + rj[c]), mi[c] * mj[c] / (mi[c] + mj[c]),
+                              dv[c] - (li * wi[c] + lj * wj[c]).cross(nrm)};
+    ContactHistory h = hist[c];
+    const ContactResult r = evaluate_contact(law, k, dt, h);
+    ASSERT_EQ(b.touching[c] != 0.0, r.active) << "pair " << c;
+    const Eigen::Vector3d f(b.fx[c], b.fy[c], b.fz[c]), xi(b.xix[c], b.xiy[c], b.xiz[c]);
+    const double scale = std::max(1e-12, r.force.norm());
+    EXPECT_LT((f - r.force).norm(), 1e-12 * scale) << "pair " << c;
+    EXPECT_LT((xi - h.xi).norm(), 1e-12 * std::max(1e-15, h.xi.norm())) << "pair " << c;
+    EXPECT_NEAR(b.fn[c], r.fn_magnitude, 1e-12 * scale) << "pair " << c;
+    EXPECT_LT((Eigen::Vector3d(b.nfx[c], b.nfy[c], b.nfz[c]) - nrm.cross(r.force)).norm(), 1e-12 * scale);
+    touching += r.active;
+    const Eigen::Vector3d ft = r.force - r.force.dot(nrm) * nrm;
+    sliding += r.active && ft.norm() > 0.999 * law.mu * r.fn_magnitude;
+  }
+  EXPECT_GT(touching, 30);     // both kinds of lanes were exercised ...
+  EXPECT_LT(touching, n);
+  EXPECT_GT(sliding, 5);       // ... and both sides of the Coulomb cap
+  EXPECT_LT(sliding, touching);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include "pb/core/error.hpp"
 #include "support/temp_dir.hpp"
 
+#include <omp.h>
+
 namespace {
 using namespace pb::dem;
 using namespace pb::dem::test;
@@ -192,6 +194,61 @@ TEST(Engine, BlowUpIsReportedWithItsLikelyCause) {
   } catch (const pb::Error& e) {
     EXPECT_NE(std::string(e.what()).find("time step"), std::string::npos) << e.what();
   }
+}
+
+// A plane that moves a long way between neighbour-list builds: its contacts are found from
+// the elements near it at the last build, so its own displacement must trigger a rebuild.
+TEST(Engine, MovingPlaneIsNotMissedBetweenBuilds) {
+  Interaction in;
+  in.restitution = 0.5;
+  in.friction = 0.3;
+  Scenario s = base_scenario(in, 0.5e-3);
+  Wall pusher = plane_wall({-3e-3, 0, 0}, {1, 0, 0});  // 2.5 mm from the sphere's surface, beyond the skin
+  pusher.motion.kind = Motion::Kind::translate;
+  pusher.motion.velocity = {0.5, 0, 0};
+  s.walls.push_back(pusher);
+  s.particles.push_back(ball({0, 0, 0}));
+  Simulation sim(s);
+  sim.run_until(0.02);  // the plane has moved 10 mm: far past the sphere's start
+  const double plane_x = -3e-3 + 0.5 * sim.time();
+  EXPECT_GT(sim.bodies().x[0].x(), plane_x + 0.4e-3);  // in front of the plane, not passed through
+  EXPECT_GT(sim.bodies().v[0].x(), 0.5);              // and pushed (faster than the plane: elastic push-off)
+}
+
+// The contact loop splits its elements between threads and reduces per-thread forces in a
+// fixed order: two threads give the one-thread bed up to round-off.
+TEST(Engine, TwoThreadsAgreeWithOne) {
+  Interaction in;
+  in.restitution = 0.3;
+  in.friction = 0.5;
+  in.rolling_friction = 0.05;
+  Scenario s = base_scenario(in, 0.5e-3);
+  s.gravity = {0, 0, -9.81};
+  s.rayleigh_fraction = 0.2;
+  Wall box;
+  box.kind = Wall::Kind::box;
+  box.min = {0, 0, 0};
+  box.max = {12e-3, 12e-3, 40e-3};
+  box.material = 1;
+  s.walls.push_back(box);
+  for (int k = 0; k < 900; ++k)  // 10 x 10 x 9 lattice with a little jitter: more than one thread's minimum
+    s.particles.push_back(ball({(1.0 + (k % 10)) * 1.05e-3 + 1e-5 * (k % 7), (1.0 + (k / 10) % 10) * 1.05e-3,
+                                (0.6 + k / 100) * 1.05e-3 + 1e-5 * (k % 3)},
+                               {0, 0, -0.1}));
+  const int threads = omp_get_max_threads();
+  auto run = [&](int n) {
+    omp_set_num_threads(n);
+    Simulation sim(s);
+    for (int k = 0; k < 2000; ++k) sim.step();
+    omp_set_num_threads(threads);
+    return std::make_pair(sim.bodies().x, sim.contact_count());
+  };
+  const auto one = run(1), two = run(2);
+  ASSERT_EQ(one.first.size(), two.first.size());
+  ASSERT_GT(one.second, 500u);  // layers in contact (and with the floor), not a dilute gas
+  double worst = 0.0;
+  for (std::size_t i = 0; i < one.first.size(); ++i) worst = std::max(worst, (one.first[i] - two.first[i]).norm());
+  EXPECT_LT(worst, 1e-12);  // m, against a radius of 5e-4 m
 }
 
 }  // namespace
