@@ -231,24 +231,25 @@ TEST(Engine, TwoThreadsAgreeWithOne) {
   box.max = {12e-3, 12e-3, 40e-3};
   box.material = 1;
   s.walls.push_back(box);
-  for (int k = 0; k < 900; ++k)  // 10 x 10 x 9 lattice with a little jitter: more than one thread's minimum
-    s.particles.push_back(ball({(1.0 + (k % 10)) * 1.05e-3 + 1e-5 * (k % 7), (1.0 + (k / 10) % 10) * 1.05e-3,
-                                (0.6 + k / 100) * 1.05e-3 + 1e-5 * (k % 3)},
-                               {0, 0, -0.1}));
+  // A 10 x 10 x 9 simple-cubic block compressed by 0.05 %: every neighbour in contact from
+  // the first step (~2,600 pairs plus the floor and side walls), more than one thread's minimum.
+  const double pitch = 0.9995e-3;
+  for (int k = 0; k < 900; ++k)
+    s.particles.push_back(ball({(1.0 + (k % 10)) * pitch, (1.0 + (k / 10) % 10) * pitch, (0.4995 + k / 100) * pitch}));
   const int threads = omp_get_max_threads();
   auto run = [&](int n) {
     omp_set_num_threads(n);
     Simulation sim(s);
-    for (int k = 0; k < 2000; ++k) sim.step();
+    for (int k = 0; k < 300; ++k) sim.step();
     omp_set_num_threads(threads);
     return std::make_pair(sim.bodies().x, sim.contact_count());
   };
   const auto one = run(1), two = run(2);
   ASSERT_EQ(one.first.size(), two.first.size());
-  ASSERT_GT(one.second, 500u);  // layers in contact (and with the floor), not a dilute gas
+  ASSERT_GT(one.second, 500u);  // still a bed in contact after the block relaxes, not a dilute gas
   double worst = 0.0;
   for (std::size_t i = 0; i < one.first.size(); ++i) worst = std::max(worst, (one.first[i] - two.first[i]).norm());
-  EXPECT_LT(worst, 1e-12);  // m, against a radius of 5e-4 m
+  EXPECT_LT(worst, 1e-12) << "m, against a radius of 5e-4 m";
 }
 
 }  // namespace
