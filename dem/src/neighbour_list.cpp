@@ -2,8 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <omp.h>
 
 namespace pb::dem {
+namespace {
+
+/// Sorts a short neighbour row (a few to a few tens of entries) by insertion.
+void sort_row(int* first, int* last) {
+  if (last - first > 48) {
+    std::sort(first, last);
+    return;
+  }
+  for (int* i = first + 1; i < last; ++i)
+    for (int* k = i; k > first && k[-1] > k[0]; --k) std::swap(k[-1], k[0]);
+}
+
+}  // namespace
 
 void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& r,
                           const std::vector<int>& body, double reach, const std::vector<int>& new_to_old) {
@@ -45,8 +59,8 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
     std::vector<int> fill(start.begin(), start.end() - 1);
     for (int i = 0; i < n; ++i) items[fill[cid[i]]++] = i;  // stable: rows stay ordered
   }
-  // Two passes over the same cells: count each row, then fill the CSR arrays in place
-  // (no per-row allocations, which contend in malloc across threads).
+  // One pass over the cells into per-thread buffers (kept between builds: no allocation
+  // once warm), each row sorted as it is made, then copied into the CSR arrays.
   auto visit = [&](int i, auto&& emit) {
     const long cx = cell_of(x[i], 0), cy = cell_of(x[i], 1), cz = cell_of(x[i], 2);
     for (long dz = -1; dz <= 1; ++dz)
@@ -63,21 +77,29 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
           }
         }
   };
-#pragma omp parallel for schedule(dynamic, 256)
-  for (int i = 0; i < n; ++i) {
-    int count = 0;
-    visit(i, [&](int) { ++count; });
-    offset[i + 1] = count;
-  }
-  for (int i = 0; i < n; ++i) offset[i + 1] += offset[i];
-  j.resize(offset[n]);
-  history.assign(offset[n], ContactHistory{});
-  active.assign(offset[n], 0);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (int i = 0; i < n; ++i) {
-    int* out = j.data() + offset[i];
-    visit(i, [&](int q) { *out++ = q; });
-    std::sort(j.begin() + offset[i], j.begin() + offset[i + 1]);
+  scratch.resize(omp_get_max_threads());
+#pragma omp parallel
+  {
+    const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
+    const int begin = static_cast<int>(static_cast<long>(n) * tid / nth);
+    const int end = static_cast<int>(static_cast<long>(n) * (tid + 1) / nth);
+    auto& buf = scratch[tid];
+    buf.clear();
+    for (int i = begin; i < end; ++i) {
+      const std::size_t row = buf.size();
+      visit(i, [&](int q) { buf.push_back(q); });
+      sort_row(buf.data() + row, buf.data() + buf.size());
+      offset[i + 1] = static_cast<int>(buf.size() - row);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int i = 0; i < n; ++i) offset[i + 1] += offset[i];
+      j.resize(offset[n]);
+      history.assign(offset[n], ContactHistory{});
+      active.assign(offset[n], 0);
+    }
+    std::copy(buf.begin(), buf.end(), j.begin() + offset[begin]);
   }
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {

@@ -15,6 +15,7 @@ struct NeighbourList {
   std::vector<ContactHistory> history;   ///< per pair
   std::vector<std::uint8_t> active;      ///< per pair: history in use (1 byte to test, not 32)
   std::vector<Eigen::Vector3d> ref_x;    ///< element positions at the last build
+  std::vector<std::vector<int>> scratch; ///< per-thread rows during a build (not state)
 
   /// Rebuilds for elements at x with radii r and owners body; pairs closer than
   /// r_i + r_j + reach. `new_to_old[i]` maps to the element index of the previous build
