@@ -54,10 +54,17 @@ TriangleGrid::TriangleGrid(const TriMesh& mesh, double cell) {
       a = a.cwiseMin(mesh.vertices[mesh.faces[f][k]]);
       b = b.cwiseMax(mesh.vertices[mesh.faces[f][k]]);
     }
+    // Only the cells of the bounding box that the triangle comes near (its distance from
+    // the cell centre within the half diagonal): a long slanted facet (a funnel's) would
+    // otherwise sit in every cell of its box and be tested by every sphere there.
+    const double half_diagonal = 0.5 * std::sqrt(3.0) * cell_;
     for (int z = clamp_cell(a.z(), 2); z <= clamp_cell(b.z(), 2); ++z)
       for (int y = clamp_cell(a.y(), 1); y <= clamp_cell(b.y(), 1); ++y)
-        for (int x = clamp_cell(a.x(), 0); x <= clamp_cell(b.x(), 0); ++x)
-          bins[x + n_[0] * (y + static_cast<std::size_t>(n_[1]) * z)].push_back(f);
+        for (int x = clamp_cell(a.x(), 0); x <= clamp_cell(b.x(), 0); ++x) {
+          const Eigen::Vector3d centre = lo_ + cell_ * Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5);
+          if ((closest_point_on_triangle(mesh, f, centre).point - centre).norm() <= half_diagonal * (1 + 1e-9))
+            bins[x + n_[0] * (y + static_cast<std::size_t>(n_[1]) * z)].push_back(f);
+        }
   }
   start_.assign(cells + 1, 0);
   for (std::size_t c = 0; c < cells; ++c) start_[c + 1] = start_[c] + static_cast<int>(bins[c].size());

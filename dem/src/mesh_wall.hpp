@@ -26,7 +26,8 @@ class TriangleGrid {
  public:
   TriangleGrid() = default;
   TriangleGrid(const TriMesh& mesh, double cell);
-  /// Triangles whose bounding box, grown by `reach`, contains p (may repeat: sorted+unique).
+  /// Triangles that pass through the grid cells within `reach` of p (a superset of those
+  /// within `reach` of p; sorted, each once).
   void query(const Eigen::Vector3d& p, double reach, std::vector<int>& out) const;
 
  private:
