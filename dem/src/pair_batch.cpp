@@ -6,7 +6,13 @@
 
 namespace pb::dem {
 
-__attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4"))) void hertz_mindlin_batch(PairBatch& b, int n, double dt) {
+#if defined(__x86_64__) && defined(__GNUC__)
+#define PB_VECTOR_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
+#else
+#define PB_VECTOR_CLONES  // other targets: the compiler's own vector width
+#endif
+
+PB_VECTOR_CLONES void hertz_mindlin_batch(PairBatch& b, int n, double dt) {
   for (int c = 0; c < n; ++c) {
     const double d2 = b.dx[c] * b.dx[c] + b.dy[c] * b.dy[c] + b.dz[c] * b.dz[c];
     const double dist = std::sqrt(d2);
