@@ -113,29 +113,27 @@ int bench_pour(const PourArgs& a) {
     }
     const double bytes = (resident_bytes() - rss0) / sim.elements().size();
     const long builds0 = sim.stats().neighbour_builds;
-    std::vector<double> seconds;
+    const double sphere_steps = a.steps * static_cast<double>(sim.elements().size());  // per block
+    std::vector<double> rates;  // sphere-steps/s of each block
     for (int rep = 0; rep < a.repeat; ++rep) {
       const auto t0 = std::chrono::steady_clock::now();
       for (long k = 0; k < a.steps; ++k) sim.step();
-      seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      rates.push_back(sphere_steps / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
-    const double best = *std::min_element(seconds.begin(), seconds.end());
-    const double worst = *std::max_element(seconds.begin(), seconds.end());
-    const double rate = a.steps * static_cast<double>(sim.elements().size()) / best;
+    const double rate = *std::max_element(rates.begin(), rates.end());
+    const double slowest = *std::min_element(rates.begin(), rates.end());
     if (base == 0.0) base = rate;
     fmt::print("{:>8} {:>10} {:>10} {:>14.0f} {:>14.3g} {:>12.0f}   ({:.2f}x the first row; slowest block {:.3g})\n", th,
-               sim.elements().size(), sim.contact_count(), a.steps / best, rate, bytes, rate / base,
-               a.steps * static_cast<double>(sim.elements().size()) / worst);
+               sim.elements().size(), sim.contact_count(), rate / sim.elements().size(), rate, bytes, rate / base, slowest);
     std::string blocks;
-    for (double sec : seconds) blocks += fmt::format(" {:.3g}", a.steps * static_cast<double>(sim.elements().size()) / sec);
+    for (double r : rates) blocks += fmt::format(" {:.3g}", r);
     fmt::print("{:>8} blocks (sphere-steps/s):{}\n", "", blocks);
     const long builds = sim.stats().neighbour_builds - builds0;
     fmt::print("{:>8} {} listed pairs ({:.2f} per sphere), a neighbour-list build every {:.0f} steps\n", "",
                sim.neighbour_pairs(), static_cast<double>(sim.neighbour_pairs()) / sim.elements().size(),
                builds > 0 ? static_cast<double>(a.steps * a.repeat) / builds : 0.0);
     rows.push_back({{"threads", th}, {"spheres", sim.elements().size()}, {"contacts", sim.contact_count()},
-                    {"sphere_steps_per_s", rate}, {"slowest_block_sphere_steps_per_s",
-                                                    a.steps * static_cast<double>(sim.elements().size()) / worst},
+                    {"sphere_steps_per_s", rate}, {"slowest_block_sphere_steps_per_s", slowest},
                     {"bytes_per_sphere", bytes}, {"neighbour_pairs", sim.neighbour_pairs()}});
   }
   if (!a.json.empty()) write_file_atomic(a.json, rows.dump(2) + "\n");

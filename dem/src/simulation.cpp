@@ -38,6 +38,7 @@ Eigen::Quaterniond rotation_quaternion(const Eigen::Vector3d& theta) {
 /// infinite cylinder (point on the axis, normal = axis direction, radius > 0).
 struct PlaneWall {
   int wall;
+  int material;
   Eigen::Vector3d point, normal;
   double radius = 0.0;
   /// Distance of x from the wall surface (positive on the particles' side) with the wall's
@@ -149,15 +150,15 @@ struct Simulation::Impl {
     for (int w = 0; w < static_cast<int>(sc.walls.size()); ++w) {
       const auto& wall = sc.walls[w];
       if (wall.kind == Wall::Kind::plane) {
-        planes.push_back({w, wall.point, wall.normal.normalized()});
+        planes.push_back({w, wall.material, wall.point, wall.normal.normalized()});
       } else if (wall.kind == Wall::Kind::cylinder) {
-        planes.push_back({w, wall.point, wall.normal.normalized(), wall.radius});
+        planes.push_back({w, wall.material, wall.point, wall.normal.normalized(), wall.radius});
       } else if (wall.kind == Wall::Kind::box) {
         for (int d = 0; d < 3; ++d) {
           Eigen::Vector3d n = Eigen::Vector3d::Zero();
           n[d] = 1.0;
-          planes.push_back({w, wall.min, n});
-          planes.push_back({w, wall.max, -n});
+          planes.push_back({w, wall.material, wall.min, n});
+          planes.push_back({w, wall.material, wall.max, -n});
         }
       } else {
         meshes.push_back({w, TriangleGrid(wall.mesh, 2.0 * (rmax + skin))});
@@ -317,10 +318,14 @@ struct Simulation::Impl {
   bool needs_rebuild() const {
     if (rebuild_needed) return true;
     if (max_disp2 > 0.25 * skin * skin) return true;  // an element moved more than skin/2
+    // A wall that moved half a skin since the build (its candidates were found at its old place).
+    auto moved = [&](int wall, const Eigen::Vector3d& at_build) {
+      return (sc.walls[wall].motion.displacement(t) - at_build).norm() > 0.5 * skin;
+    };
     for (std::size_t m = 0; m < meshes.size(); ++m)
-      if ((sc.walls[meshes[m].wall].motion.displacement(t) - mesh_ref_disp[m]).norm() > 0.5 * skin) return true;
+      if (moved(meshes[m].wall, mesh_ref_disp[m])) return true;
     for (std::size_t p = 0; p < planes.size(); ++p)
-      if ((sc.walls[planes[p].wall].motion.displacement(t) - plane_ref_disp[p]).norm() > 0.5 * skin) return true;
+      if (moved(planes[p].wall, plane_ref_disp[p])) return true;
     return false;
   }
 
@@ -354,7 +359,7 @@ struct Simulation::Impl {
     const Eigen::Vector3d v = b.v[i] + b.force[i] * (0.5 * dt * inv_mass[i]);
     const Eigen::Vector3d L = b.L[i] + 0.5 * dt * b.torque[i];
     const bool sphere = shape_is_sphere[b.shape[i]];
-    const Eigen::Vector3d w = sphere ? Eigen::Vector3d(L * inv_inertia[i].x()) : omega_of(i, b.q[i], L);
+    const Eigen::Vector3d w = omega_of(i, b.q[i], L);
     const Eigen::Vector3d w_hat = spin_direction(w);
     const double cap2 = b.L[i].squaredNorm() / (dt * dt);
     const int first = body_first[i];
@@ -444,6 +449,23 @@ struct Simulation::Impl {
     out.resize(n);
   }
 
+  /// Adds one pair contact to the thread's sums: the force f on i and −f on j, the torques
+  /// about the element centres (−l n × f on both, l = r − δ/2 from centre to contact point),
+  /// and rolling friction on both.
+  void add_pair_contact(int i, int j, const Eigen::Vector3d& f, const Eigen::Vector3d& nxf, const Eigen::Vector3d& n,
+                        double li, double lj, double fn, const PairLaw& law, Sink& sink) const {
+    sink.F[i] += f;
+    sink.T[i] -= li * nxf;
+    sink.F[j] -= f;
+    sink.T[j] -= lj * nxf;
+    if (law.mu_r > 0.0) {
+      const ElementKin& ki = kin[i];
+      const ElementKin& kj = kin[j];
+      sink.T[i] += rolling_torque(law.mu_r, fn, body_lever(ki, li, n), ki.w_hat, ki.roll_cap2);
+      sink.T[j] += rolling_torque(law.mu_r, fn, body_lever(kj, lj, -n), kj.w_hat, kj.roll_cap2);
+    }
+  }
+
   /// Contact of listed pair k (elements i < j): force on i, −force on j, torques about the
   /// element centres, rolling friction on both.
   void pair_contact(int i, int k, Sink& sink) {
@@ -473,15 +495,7 @@ struct Simulation::Impl {
     if (!c.active) return;
     ++sink.contacts;
     sink.overlap(delta, std::min(pi.r, pj.r));
-    const Eigen::Vector3d nxf = n.cross(c.force);
-    sink.F[i] += c.force;
-    sink.T[i] -= li * nxf;
-    sink.F[j] -= c.force;
-    sink.T[j] -= lj * nxf;
-    if (law.mu_r > 0.0) {
-      sink.T[i] += rolling_torque(law.mu_r, c.fn_magnitude, body_lever(ki, li, n), ki.w_hat, ki.roll_cap2);
-      sink.T[j] += rolling_torque(law.mu_r, c.fn_magnitude, body_lever(kj, lj, -n), kj.w_hat, kj.roll_cap2);
-    }
+    add_pair_contact(i, j, c.force, n.cross(c.force), n, li, lj, c.fn_magnitude, law, sink);
   }
 
   /// Contacts of the collected pairs: Hertz–Mindlin pairs gathered into batches and
@@ -493,8 +507,6 @@ struct Simulation::Impl {
     const int* __restrict partner = nl.j.data();
     ContactHistory* __restrict hist = nl.history.data();
     std::uint8_t* __restrict active = nl.active.data();
-    Eigen::Vector3d* __restrict F = sink.F;
-    Eigen::Vector3d* __restrict T = sink.T;
     const std::size_t np = pairs.size();
     for (std::size_t start = 0; start < np;) {
       int n = 0;
@@ -533,19 +545,8 @@ struct Simulation::Impl {
         if (!touching) continue;
         ++sink.contacts;
         sink.overlap(pb.ri[c] + pb.rj[c] - (pb.li[c] + pb.lj[c]), std::min(pb.ri[c], pb.rj[c]));
-        const Eigen::Vector3d f(pb.fx[c], pb.fy[c], pb.fz[c]), nxf(pb.nfx[c], pb.nfy[c], pb.nfz[c]);
-        F[i] += f;
-        T[i] -= pb.li[c] * nxf;
-        F[j] -= f;
-        T[j] -= pb.lj[c] * nxf;
-        const PairLaw& law = *pb.law[c];
-        if (law.mu_r > 0.0) {
-          const Eigen::Vector3d nrm(pb.nx[c], pb.ny[c], pb.nz[c]);
-          const ElementKin& ki = ek[i];
-          const ElementKin& kj = ek[j];
-          T[i] += rolling_torque(law.mu_r, pb.fn[c], body_lever(ki, pb.li[c], nrm), ki.w_hat, ki.roll_cap2);
-          T[j] += rolling_torque(law.mu_r, pb.fn[c], body_lever(kj, pb.lj[c], -nrm), kj.w_hat, kj.roll_cap2);
-        }
+        add_pair_contact(i, j, {pb.fx[c], pb.fy[c], pb.fz[c]}, {pb.nfx[c], pb.nfy[c], pb.nfz[c]},
+                         {pb.nx[c], pb.ny[c], pb.nz[c]}, pb.li[c], pb.lj[c], pb.fn[c], *pb.law[c], sink);
       }
     }
   }
@@ -554,7 +555,6 @@ struct Simulation::Impl {
   void element_wall_contacts(int i, Sink& sink, std::vector<MeshTouch>& touches, std::vector<MeshContactMemory>& memory) {
     const ElementPos pi = xr[i];
     const ElementKin& ki = kin[i];
-    const PairLaw* laws_i = &sc.materials.law(ki.material, 0);
     Eigen::Vector3d fi = Eigen::Vector3d::Zero(), ti = Eigen::Vector3d::Zero();
     // element–plane (and cylinder)
     const Eigen::Vector3d xi(pi.x, pi.y, pi.z);
@@ -572,7 +572,7 @@ struct Simulation::Impl {
         }
       }
       ContactHistory& h = plane_history[slot];
-      const bool in = wall_contact(pi, ki, normal, delta, plane_velocity[p], laws_i[plane_material[p]], h, fi, ti, sink);
+      const bool in = wall_contact(pi, ki, normal, delta, plane_velocity[p], sc.materials.law(ki.material, planes[p].material), h, fi, ti, sink);
       plane_active[slot] = in || h.bonded;
     }
     // element–mesh
@@ -590,7 +590,7 @@ struct Simulation::Impl {
           if (dist < pi.r + reach && dist > 0.0) touches.push_back({f, cp, dist});
         }
         resolve_mesh_touches(wall.mesh, p, touches);
-        const PairLaw& law = laws_i[wall.material];
+        const PairLaw& law = sc.materials.law(ki.material, wall.material);
         for (const auto& tch : touches) {
           const long key = (static_cast<long>(m) << 32) | tch.triangle;
           ContactHistory h;
@@ -610,7 +610,6 @@ struct Simulation::Impl {
 
   // This step's wall positions and velocities, computed once per step, not per element.
   std::vector<Eigen::Vector3d> plane_origin, plane_velocity, mesh_disp, mesh_velocity;
-  std::vector<int> plane_material;
 
   /// First element of thread `tid`'s share of the contact loop: shares of equal work,
   /// counted as listed pairs plus one per element (walls, records), so that the denser
@@ -633,12 +632,10 @@ struct Simulation::Impl {
     if (!predicted || derived_stale) refresh_all_records();
     plane_origin.resize(planes.size());
     plane_velocity.resize(planes.size());
-    plane_material.resize(planes.size());
     for (std::size_t p = 0; p < planes.size(); ++p) {
       const Motion& mo = sc.walls[planes[p].wall].motion;
       plane_origin[p] = planes[p].point + mo.displacement(t);
       plane_velocity[p] = mo.velocity_at(t);
-      plane_material[p] = sc.walls[planes[p].wall].material;
     }
     mesh_disp.resize(meshes.size());
     mesh_velocity.resize(meshes.size());
