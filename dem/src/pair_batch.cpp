@@ -1,5 +1,6 @@
 // Compiled for the baseline, AVX2 and AVX-512 (picked at load time), without FMA
-// contraction, so every clone computes each lane exactly as the scalar evaluate_contact().
+// contraction, so every clone gives the same numbers; each lane runs the same law code
+// (contact_normal_tangential) as the scalar evaluate_contact().
 #include "pair_batch.hpp"
 
 #include "pb/dem/contact_law.hpp"
