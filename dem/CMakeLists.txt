@@ -5,6 +5,7 @@ add_library(pb_dem STATIC
   src/scenario_yaml.cpp
   src/neighbour_list.cpp
   src/pair_batch.cpp
+  src/sphere_integrator.cpp
   src/mesh_wall.cpp
   src/simulation.cpp
   src/run.cpp
@@ -15,7 +16,7 @@ target_link_libraries(pb_dem PUBLIC pb_core Eigen3::Eigen
 # The vectorised pair kernel: no errno from sqrt and no FP traps (lets sqrt, and divisions
 # under a select, vectorise), no FMA contraction
 # (every target clone then rounds exactly like the scalar path).
-set_source_files_properties(src/pair_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+set_source_files_properties(src/pair_batch.cpp src/sphere_integrator.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 # yaml-cpp is confined to scenario_yaml.cpp; VTK output goes through pb_vtkio.
 
 # The virtual lab tests (heap, pack, drop, discharge, vibrate) on top of the engine.

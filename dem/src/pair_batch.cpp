@@ -13,7 +13,19 @@ namespace pb::dem {
 #define PB_VECTOR_CLONES  // other targets: the compiler's own vector width
 #endif
 
-PB_VECTOR_CLONES void hertz_mindlin_batch(PairBatch& b, int n, double dt) {
+void PairBatch::fill_law(const PairLaw& law) {
+  for (int c = 0; c < kSize; ++c) {
+    E_star[c] = law.E_star, G_star[c] = law.G_star, beta[c] = law.beta, mu[c] = law.mu;
+    root_st_over_sn[c] = law.root_st_over_sn, mu_r[c] = law.mu_r;
+  }
+  uniform_law = &law;
+}
+
+namespace {
+
+template <bool kArms>
+[[gnu::always_inline]] inline int batch_lanes(PairBatch& b, int n, double dt, double overlap_limit) {
+  int over = 0;
   for (int c = 0; c < n; ++c) {
     const double d2 = b.dx[c] * b.dx[c] + b.dy[c] * b.dy[c] + b.dz[c] * b.dz[c];
     const double dist = std::sqrt(d2);
@@ -40,20 +52,46 @@ PB_VECTOR_CLONES void hertz_mindlin_batch(PairBatch& b, int n, double dt) {
     b.fx[c] = f[0];
     b.fy[c] = f[1];
     b.fz[c] = f[2];
-    b.nfx[c] = nrm[1] * f[2] - nrm[2] * f[1];
-    b.nfy[c] = nrm[2] * f[0] - nrm[0] * f[2];
-    b.nfz[c] = nrm[0] * f[1] - nrm[1] * f[0];
     b.xix[c] = touching ? xi[0] : 0.0;
     b.xiy[c] = touching ? xi[1] : 0.0;
     b.xiz[c] = touching ? xi[2] : 0.0;
-    b.fn[c] = touching ? f_cap : 0.0;
-    b.li[c] = li;
-    b.lj[c] = lj;
-    b.nx[c] = nrm[0];
-    b.ny[c] = nrm[1];
-    b.nz[c] = nrm[2];
+    // Torques about the element centres: −l n × F (l_i along −n from i, l_j along n from j),
+    // and rolling friction −μ_r |F_n| R ω̂ with R from the body centre to the contact point.
+    const double nf[3] = {nrm[1] * f[2] - nrm[2] * f[1], nrm[2] * f[0] - nrm[0] * f[2], nrm[0] * f[1] - nrm[1] * f[0]};
+    double lever_i = li, lever_j = lj;
+    if constexpr (kArms) {
+      const double pix = b.aix[c] - li * nrm[0], piy = b.aiy[c] - li * nrm[1], piz = b.aiz[c] - li * nrm[2];
+      const double pjx = b.ajx[c] + lj * nrm[0], pjy = b.ajy[c] + lj * nrm[1], pjz = b.ajz[c] + lj * nrm[2];
+      lever_i = b.hasi[c] != 0.0 ? std::sqrt(pix * pix + piy * piy + piz * piz) : li;
+      lever_j = b.hasj[c] != 0.0 ? std::sqrt(pjx * pjx + pjy * pjy + pjz * pjz) : lj;
+    }
+    const double fn_abs = touching ? f_cap : 0.0;
+    const double mag_i = rolling_torque_magnitude(b.mu_r[c], fn_abs, lever_i, b.capi[c]);
+    const double mag_j = rolling_torque_magnitude(b.mu_r[c], fn_abs, lever_j, b.capj[c]);
+    b.tix[c] = -mag_i * b.hix[c] - li * nf[0];
+    b.tiy[c] = -mag_i * b.hiy[c] - li * nf[1];
+    b.tiz[c] = -mag_i * b.hiz[c] - li * nf[2];
+    b.tjx[c] = -mag_j * b.hjx[c] - lj * nf[0];
+    b.tjy[c] = -mag_j * b.hjy[c] - lj * nf[1];
+    b.tjz[c] = -mag_j * b.hjz[c] - lj * nf[2];
+    b.delta[c] = delta;
     b.touching[c] = touching ? 1.0 : 0.0;
+    over += touching && delta > overlap_limit * std::min(b.ri[c], b.rj[c]);
   }
+  return over;
+}
+
+PB_VECTOR_CLONES int batch_spheres(PairBatch& b, int n, double dt, double overlap_limit) {
+  return batch_lanes<false>(b, n, dt, overlap_limit);
+}
+PB_VECTOR_CLONES int batch_with_arms(PairBatch& b, int n, double dt, double overlap_limit) {
+  return batch_lanes<true>(b, n, dt, overlap_limit);
+}
+
+}  // namespace
+
+int hertz_mindlin_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms) {
+  return arms ? batch_with_arms(b, n, dt, overlap_limit) : batch_spheres(b, n, dt, overlap_limit);
 }
 
 }  // namespace pb::dem

@@ -1,29 +1,41 @@
 #pragma once
-// Hertz–Mindlin forces for a batch of element pairs in structure-of-arrays form: the
-// engine gathers up to kSize touching pairs, this evaluates them in one vectorised loop
-// (the same per-contact law as evaluate_contact(), lane by lane), the engine scatters.
+// Hertz–Mindlin contacts for a batch of element pairs in structure-of-arrays form: the
+// engine gathers up to kSize listed pairs, this evaluates them in one vectorised loop
+// (the same per-contact law as evaluate_contact(), lane by lane, and the rolling torque of
+// rolling_torque()), the engine adds the results to its force and torque sums.
 #include "pb/dem/materials.hpp"
 
 namespace pb::dem {
 
 struct PairBatch {
   static constexpr int kSize = 64;
-  // in: x_i − x_j, radii, body masses, v_i − v_j (element centres), ω_i, ω_j, the law;
+  // in: x_i − x_j, radii, body masses, v_i − v_j (element centres), ω_i, ω_j;
   // in/out: the tangential spring ξ.
   alignas(64) double dx[kSize], dy[kSize], dz[kSize], ri[kSize], rj[kSize], mi[kSize], mj[kSize];
   alignas(64) double dvx[kSize], dvy[kSize], dvz[kSize];
   alignas(64) double wix[kSize], wiy[kSize], wiz[kSize], wjx[kSize], wjy[kSize], wjz[kSize];
   alignas(64) double xix[kSize], xiy[kSize], xiz[kSize];
-  alignas(64) double E_star[kSize], G_star[kSize], beta[kSize], mu[kSize], root_st_over_sn[kSize];
-  const PairLaw* law[kSize];  ///< for the scatter (rolling friction); the kernel reads the arrays above
-  // out: force on i, n × force (torque arms: −l_i and −l_j), |F_n| for rolling friction, the
-  // lever lengths l = r − δ/2, the normal (j → i) and whether the pair touches (1/0).
-  alignas(64) double fx[kSize], fy[kSize], fz[kSize], nfx[kSize], nfy[kSize], nfz[kSize];
-  alignas(64) double fn[kSize], li[kSize], lj[kSize], nx[kSize], ny[kSize], nz[kSize], touching[kSize];
+  // in, rolling friction: ω̂_i, ω̂_j, the torque caps (|L|/dt)², and for clump elements (has
+  // = 1) the arm from the body centre to the element centre (the lever is then |arm ∓ l n|).
+  alignas(64) double hix[kSize], hiy[kSize], hiz[kSize], hjx[kSize], hjy[kSize], hjz[kSize], capi[kSize], capj[kSize];  // caps: |L|/dt
+  alignas(64) double aix[kSize], aiy[kSize], aiz[kSize], ajx[kSize], ajy[kSize], ajz[kSize], hasi[kSize], hasj[kSize];
+  // in: the law of each lane (E*, G*, β, μ, √(S_t/S_n), μ_r); filled once when all lanes share one.
+  alignas(64) double E_star[kSize], G_star[kSize], beta[kSize], mu[kSize], root_st_over_sn[kSize], mu_r[kSize];
+  const PairLaw* uniform_law = nullptr;  ///< the law filled into every lane, if that was done
+  // out: force on i, torques on i and j about their element centres (contact force and
+  // rolling friction), the overlap, and whether the pair touches (1/0).
+  alignas(64) double fx[kSize], fy[kSize], fz[kSize];
+  alignas(64) double tix[kSize], tiy[kSize], tiz[kSize], tjx[kSize], tjy[kSize], tjz[kSize];
+  alignas(64) double delta[kSize], touching[kSize];
+
+  /// Fills every lane's law arrays with `law` (for batches of one material pair).
+  void fill_law(const PairLaw& law);
 };
 
 /// Evaluates lanes [0, n) of `b` (Hertz–Mindlin, γ = 0 laws only). Lanes that no longer
-/// touch get zero force and a cleared ξ.
-void hertz_mindlin_batch(PairBatch& b, int n, double dt);
+/// touch get zero force and torque and a cleared ξ. Returns how many lanes overlap by more
+/// than overlap_limit × the smaller radius. `arms`: some lanes are clump elements (reads
+/// has/arm; without it every lever is the sphere's own l = r − δ/2).
+int hertz_mindlin_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms = true);
 
 }  // namespace pb::dem

@@ -19,7 +19,9 @@
 
 #include "mesh_wall.hpp"
 #include "neighbour_list.hpp"
+#include "element_records.hpp"
 #include "pair_batch.hpp"
+#include "sphere_integrator.hpp"
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
 #include "pb/dem/contact_law.hpp"
@@ -63,24 +65,6 @@ struct MeshWall {
 struct MeshContactMemory {
   long key;  ///< (mesh wall index << 32) | triangle
   ContactHistory history;
-};
-
-/// Position and radius of an element sphere: the 32 bytes the neighbour-pair test reads.
-struct alignas(32) ElementPos {
-  double x, y, z, r;
-};
-
-/// What a contact needs of an element besides its position, refreshed every step.
-struct alignas(64) ElementKin {
-  Eigen::Vector3d v;      ///< velocity of the element centre at the force evaluation time
-  Eigen::Vector3d w;      ///< angular velocity of its body
-  Eigen::Vector3d w_hat;  ///< ω/|ω| (zero when not spinning): rolling-friction direction
-  Eigen::Vector3d arm;    ///< element centre − body centre of mass
-  double m;               ///< body mass
-  double roll_cap2;       ///< (|L|/dt)²: the largest rolling torque that cannot reverse the spin, squared
-  int material;
-  int has_arm;            ///< 1 for a clump element (the lever needs a square root); int, not bool:
-                          ///< a byte store would make the compiler reload every array pointer
 };
 
 /// A listed pair: element i and its index k in the neighbour list.
@@ -286,6 +270,7 @@ struct Simulation::Impl {
       }
     }
     build_plane_candidates();
+    list_wall_elements();
     ++stats.neighbour_builds;
     rebuild_needed = false;
     max_disp2 = 0.0;
@@ -315,6 +300,16 @@ struct Simulation::Impl {
     }
   }
 
+  /// Elements with a wall within reach at the last build, or a mesh contact memory: the
+  /// only ones the wall loop visits (in a bed, most elements touch no wall).
+  std::vector<int> wall_elements;
+  void list_wall_elements() {
+    wall_elements.clear();
+    for (int i = 0; i < static_cast<int>(e.size()); ++i)
+      if (plane_cand_offset[i + 1] > plane_cand_offset[i] || !mesh_candidates[i].empty() || !mesh_memory[i].empty())
+        wall_elements.push_back(i);
+  }
+
   bool needs_rebuild() const {
     if (rebuild_needed) return true;
     if (max_disp2 > 0.25 * skin * skin) return true;  // an element moved more than skin/2
@@ -342,15 +337,36 @@ struct Simulation::Impl {
   bool derived_stale = true;                 // bodies added/removed/loaded since the last refresh
   double max_disp2 = 0.0;                    // largest squared element displacement since the build
 
+  std::vector<std::array<int, 2>> sphere_runs;  // [first, last) runs of consecutive plain sphere bodies
+  std::vector<int> general_bodies;              // the other bodies (clumps)
+  int single_material = -1;                     // the material of every body, or −1 (mixed)
+
   void refresh_body_constants() {
     inv_mass.resize(b.size());
     inv_inertia.resize(b.size());
-    for (std::size_t i = 0; i < b.size(); ++i) {
+    sphere_runs.clear();
+    general_bodies.clear();
+    single_material = b.size() ? b.material[0] : -1;
+    for (int m : b.material)
+      if (m != single_material) single_material = -1;
+    for (int i = 0; i < static_cast<int>(b.size()); ++i) {
       inv_mass[i] = 1.0 / b.mass[i];
       inv_inertia[i] = b.inertia[i].cwiseInverse();
+      if (!shape_is_sphere[b.shape[i]]) general_bodies.push_back(i);
+      else if (!sphere_runs.empty() && sphere_runs.back()[1] == i) ++sphere_runs.back()[1];
+      else sphere_runs.push_back({i, i + 1});
     }
     xr.resize(e.size());
     kin.resize(e.size());
+    // A sphere's constant record fields, once (the sphere integrator writes only what changes).
+    for (const auto& [first, last] : sphere_runs)
+      for (int i = first; i < last; ++i) {
+        ElementKin& r = kin[body_first[i]];
+        r.has_arm = 0;
+        r.arm.setZero();
+        r.m = b.mass[i];
+        r.material = b.material[i];
+      }
     derived_stale = false;
   }
 
@@ -361,7 +377,7 @@ struct Simulation::Impl {
     const bool sphere = shape_is_sphere[b.shape[i]];
     const Eigen::Vector3d w = omega_of(i, b.q[i], L);
     const Eigen::Vector3d w_hat = spin_direction(w);
-    const double cap2 = b.L[i].squaredNorm() / (dt * dt);
+    const double cap = b.L[i].norm() / dt;
     const int first = body_first[i];
     const int last = sphere ? first + 1 : body_end(i);
     for (int k = first; k < last; ++k) {
@@ -373,7 +389,7 @@ struct Simulation::Impl {
       r.w = w;
       r.w_hat = w_hat;
       r.m = b.mass[i];
-      r.roll_cap2 = cap2;
+      r.roll_cap = cap;
       r.material = b.material[i];
     }
   }
@@ -420,7 +436,7 @@ struct Simulation::Impl {
     sink.overlap(delta, pi.r);
     fi += c.force;
     ti -= li * n.cross(c.force);
-    if (law.mu_r > 0.0) ti += rolling_torque(law.mu_r, c.fn_magnitude, body_lever(ki, li, n), ki.w_hat, ki.roll_cap2);
+    if (law.mu_r > 0.0) ti += rolling_torque(law.mu_r, c.fn_magnitude, body_lever(ki, li, n), ki.w_hat, ki.roll_cap);
     return true;
   }
 
@@ -461,8 +477,8 @@ struct Simulation::Impl {
     if (law.mu_r > 0.0) {
       const ElementKin& ki = kin[i];
       const ElementKin& kj = kin[j];
-      sink.T[i] += rolling_torque(law.mu_r, fn, body_lever(ki, li, n), ki.w_hat, ki.roll_cap2);
-      sink.T[j] += rolling_torque(law.mu_r, fn, body_lever(kj, lj, -n), kj.w_hat, kj.roll_cap2);
+      sink.T[i] += rolling_torque(law.mu_r, fn, body_lever(ki, li, n), ki.w_hat, ki.roll_cap);
+      sink.T[j] += rolling_torque(law.mu_r, fn, body_lever(kj, lj, -n), kj.w_hat, kj.roll_cap);
     }
   }
 
@@ -499,14 +515,20 @@ struct Simulation::Impl {
   }
 
   /// Contacts of the collected pairs: Hertz–Mindlin pairs gathered into batches and
-  /// evaluated by the vectorised kernel, JKR pairs one by one (pair_contact); forces and
-  /// torques scattered in the pairs' order.
-  void pair_contacts(const std::vector<PairRef>& pairs, Sink& sink, PairBatch& pb) {
+  /// evaluated by the vectorised kernel (forces, torques and rolling friction), JKR pairs one
+  /// by one (pair_contact); the results added to the sums in the pairs' order. `uniform`:
+  /// the one law of every pair when all bodies are of one material (no per-lane law).
+  void pair_contacts(const std::vector<PairRef>& pairs, Sink& sink, PairBatch& pb, const PairLaw* uniform) {
     const ElementPos* __restrict x = xr.data();
     const ElementKin* __restrict ek = kin.data();
     const int* __restrict partner = nl.j.data();
     ContactHistory* __restrict hist = nl.history.data();
     std::uint8_t* __restrict active = nl.active.data();
+    Eigen::Vector3d* __restrict F = sink.F;
+    Eigen::Vector3d* __restrict T = sink.T;
+    if (!uniform) pb.uniform_law = nullptr;
+    else if (pb.uniform_law != uniform) pb.fill_law(*uniform);
+    const bool arms = !general_bodies.empty();  // some elements belong to clumps
     const std::size_t np = pairs.size();
     for (std::size_t start = 0; start < np;) {
       int n = 0;
@@ -515,7 +537,7 @@ struct Simulation::Impl {
         const int i = pairs[start].i, k = pairs[start].k, j = partner[k];
         const ElementKin& ki = ek[i];
         const ElementKin& kj = ek[j];
-        const PairLaw& law = sc.materials.law(ki.material, kj.material);
+        const PairLaw& law = uniform ? *uniform : sc.materials.law(ki.material, kj.material);
         if (law.gamma > 0.0) {
           pair_contact(i, k, sink);
           continue;
@@ -531,12 +553,22 @@ struct Simulation::Impl {
         pb.wjx[n] = kj.w.x(), pb.wjy[n] = kj.w.y(), pb.wjz[n] = kj.w.z();
         const Eigen::Vector3d& xi = hist[k].xi;
         pb.xix[n] = xi.x(), pb.xiy[n] = xi.y(), pb.xiz[n] = xi.z();
-        pb.E_star[n] = law.E_star, pb.G_star[n] = law.G_star, pb.beta[n] = law.beta, pb.mu[n] = law.mu;
-        pb.root_st_over_sn[n] = law.root_st_over_sn;
-        pb.law[n] = &law;
+        pb.hix[n] = ki.w_hat.x(), pb.hiy[n] = ki.w_hat.y(), pb.hiz[n] = ki.w_hat.z(), pb.capi[n] = ki.roll_cap;
+        pb.hjx[n] = kj.w_hat.x(), pb.hjy[n] = kj.w_hat.y(), pb.hjz[n] = kj.w_hat.z(), pb.capj[n] = kj.roll_cap;
+        if (arms) {
+          pb.hasi[n] = ki.has_arm, pb.hasj[n] = kj.has_arm;
+          if (ki.has_arm) pb.aix[n] = ki.arm.x(), pb.aiy[n] = ki.arm.y(), pb.aiz[n] = ki.arm.z();
+          if (kj.has_arm) pb.ajx[n] = kj.arm.x(), pb.ajy[n] = kj.arm.y(), pb.ajz[n] = kj.arm.z();
+        }
+        if (!uniform) {
+          pb.E_star[n] = law.E_star, pb.G_star[n] = law.G_star, pb.beta[n] = law.beta, pb.mu[n] = law.mu;
+          pb.root_st_over_sn[n] = law.root_st_over_sn, pb.mu_r[n] = law.mu_r;
+        }
         ++n;
       }
-      hertz_mindlin_batch(pb, n, dt);
+      if (hertz_mindlin_batch(pb, n, dt, sink.limit, arms) > 0)
+        for (int c = 0; c < n; ++c)
+          if (pb.touching[c] != 0.0) sink.overlap(pb.delta[c], std::min(pb.ri[c], pb.rj[c]));
       for (int c = 0; c < n; ++c) {
         const int i = lane_i[c], k = lane_k[c], j = partner[k];
         hist[k].xi = {pb.xix[c], pb.xiy[c], pb.xiz[c]};
@@ -544,9 +576,10 @@ struct Simulation::Impl {
         active[k] = touching;
         if (!touching) continue;
         ++sink.contacts;
-        sink.overlap(pb.ri[c] + pb.rj[c] - (pb.li[c] + pb.lj[c]), std::min(pb.ri[c], pb.rj[c]));
-        add_pair_contact(i, j, {pb.fx[c], pb.fy[c], pb.fz[c]}, {pb.nfx[c], pb.nfy[c], pb.nfz[c]},
-                         {pb.nx[c], pb.ny[c], pb.nz[c]}, pb.li[c], pb.lj[c], pb.fn[c], *pb.law[c], sink);
+        F[i] += Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
+        F[j] -= Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
+        T[i] += Eigen::Vector3d(pb.tix[c], pb.tiy[c], pb.tiz[c]);
+        T[j] += Eigen::Vector3d(pb.tjx[c], pb.tjy[c], pb.tjz[c]);
       }
     }
   }
@@ -650,7 +683,8 @@ struct Simulation::Impl {
     tt.resize(threads);
     pair_refs.resize(threads);
     while (static_cast<int>(batches.size()) < threads) batches.push_back(std::make_unique<PairBatch>());
-    const int ne = static_cast<int>(e.size()), nb = static_cast<int>(b.size());
+    const int ne = static_cast<int>(e.size());
+    const PairLaw* uniform = single_material >= 0 ? &sc.materials.law(single_material, single_material) : nullptr;
     std::size_t n_contacts = 0;
     double worst = 0.0;
 #pragma omp parallel reduction(+ : n_contacts) reduction(max : worst) if (parallel)
@@ -665,15 +699,31 @@ struct Simulation::Impl {
       const int begin = partition_start(tid, threads), end = partition_start(tid + 1, threads);
       auto& pairs = pair_refs[tid];
       collect_pairs(begin, end, pairs);
-      pair_contacts(pairs, sink, *batches[tid]);
-      for (int i = begin; i < end; ++i) element_wall_contacts(i, sink, touches, memory);
+      pair_contacts(pairs, sink, *batches[tid], uniform);
+      for (auto w = std::lower_bound(wall_elements.begin(), wall_elements.end(), begin);
+           w != wall_elements.end() && *w < end; ++w)
+        element_wall_contacts(*w, sink, touches, memory);
 #pragma omp barrier
       n_contacts += sink.contacts;
       worst = std::max(worst, sink.worst);
       // Per body, in a fixed order over threads: gravity + Σ element forces, and the
       // element torques plus arm × force about the centre of mass.
+      // Plain spheres: element k is the body, no arm.
+      for (const auto& [first, last] : sphere_runs) {
+        const int lo = first + (last - first) * tid / threads, hi = first + (last - first) * (tid + 1) / threads;
+        for (int ib = lo, k = body_first[lo]; ib < hi; ++ib, ++k) {
+          Eigen::Vector3d fe = tf[0][k], te = tt[0][k];
+          for (int th = 1; th < threads; ++th) {
+            fe += tf[th][k];
+            te += tt[th][k];
+          }
+          b.force[ib] = b.mass[ib] * sc.gravity + fe;
+          b.torque[ib] = te;
+        }
+      }
 #pragma omp for schedule(static)
-      for (int ib = 0; ib < nb; ++ib) {
+      for (int gi = 0; gi < static_cast<int>(general_bodies.size()); ++gi) {
+        const int ib = general_bodies[gi];
         Eigen::Vector3d f = b.mass[ib] * sc.gravity, tq = Eigen::Vector3d::Zero();
         for (int k = body_first[ib], last = body_end(ib); k < last; ++k) {
           Eigen::Vector3d fe = tf[0][k], te = tt[0][k];
@@ -721,20 +771,27 @@ struct Simulation::Impl {
     long bad = -1;
     double disp2 = 0.0;
     const bool track = nl.ref_x.size() == e.size();
-#pragma omp parallel for schedule(static) if (b.size() > kParallelMin) reduction(max : bad, disp2)
-    for (int i = 0; i < static_cast<int>(b.size()); ++i) {
-      kick_body(i, 0.5 * dt);
-      b.x[i] += b.v[i] * dt;
-      if (!b.x[i].allFinite() || !b.v[i].allFinite()) bad = std::max(bad, static_cast<long>(i));
-      const int first = body_first[i];
-      if (shape_is_sphere[b.shape[i]]) {
-        // ω is constant over the step for isotropic inertia; q̇ = ½ (0, ω) q to first order
-        // (a sphere's orientation only labels it, and this needs no trigonometry).
-        const Eigen::Quaterniond w(0.0, 0.5 * dt * b.omega[i].x(), 0.5 * dt * b.omega[i].y(), 0.5 * dt * b.omega[i].z());
-        b.q[i].coeffs() += (w * b.q[i]).coeffs();
-        b.q[i].coeffs() *= 1.0 / b.q[i].coeffs().norm();
-        e.x[first] = b.x[i];
-      } else {
+    const bool parallel = b.size() > kParallelMin;
+#pragma omp parallel reduction(max : bad, disp2) if (parallel)
+    {
+      // Runs of plain spheres: the vectorised integrator, each run split over the threads.
+      const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
+      for (const auto& [first, last] : sphere_runs) {
+        const int lo = first + (last - first) * tid / nth, hi = first + (last - first) * (tid + 1) / nth;
+        if (lo == hi) continue;
+        const DriftResult r = kick_drift_spheres(sphere_run(lo, hi, track), dt);
+        disp2 = std::max(disp2, r.max_disp2);
+        if (r.first_bad >= 0) bad = std::max(bad, static_cast<long>(lo + r.first_bad));
+      }
+      // Clumps (and any other body): midpoint rule for the orientation, Euler's equations
+      // through ω = R I⁻¹ Rᵀ L.
+#pragma omp for schedule(static)
+      for (int ci = 0; ci < static_cast<int>(general_bodies.size()); ++ci) {
+        const int i = general_bodies[ci];
+        kick_body(i, 0.5 * dt);
+        b.x[i] += b.v[i] * dt;
+        if (!b.x[i].allFinite() || !b.v[i].allFinite()) bad = std::max(bad, static_cast<long>(i));
+        const int first = body_first[i];
         // Midpoint rule: orientation at t + dt/2 gives ω for the full rotation.
         const Eigen::Quaterniond q_half = (rotation_quaternion(b.omega[i] * (0.5 * dt)) * b.q[i]).normalized();
         const Eigen::Vector3d w_half = omega_of(i, q_half);
@@ -743,10 +800,10 @@ struct Simulation::Impl {
         const Eigen::Matrix3d R = b.q[i].toRotationMatrix();
         const auto& s = sc.shapes[b.shape[i]];
         for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k) e.x[first + k] = b.x[i] + R * s.spheres[k].centre;
+        if (track)
+          for (int k = first, last = body_end(i); k < last; ++k) disp2 = std::max(disp2, (e.x[k] - nl.ref_x[k]).squaredNorm());
+        refresh_records(i);
       }
-      if (track)
-        for (int k = first, last = body_end(i); k < last; ++k) disp2 = std::max(disp2, (e.x[k] - nl.ref_x[k]).squaredNorm());
-      refresh_records(i);
     }
     max_disp2 = track ? disp2 : HUGE_VAL;
     if (bad >= 0)
@@ -754,6 +811,21 @@ struct Simulation::Impl {
                               "the time step {:.3g} s is probably too large for the stiffness",
                               t + dt, b.id[bad], dt));
   }
+
+  /// Sphere bodies [lo, hi) of one run (their elements are consecutive too).
+  SphereRun sphere_run(int lo, int hi, bool track) {
+    const int k = body_first[lo];
+    SphereRun r;
+    r.n = hi - lo;
+    r.v = b.v[lo].data(), r.L = b.L[lo].data(), r.x = b.x[lo].data(), r.omega = b.omega[lo].data();
+    r.q = b.q[lo].coeffs().data();
+    r.force = b.force[lo].data(), r.torque = b.torque[lo].data();
+    r.inv_mass = &inv_mass[lo], r.inv_inertia = inv_inertia[lo].data();
+    r.ex = e.x[k].data(), r.ref_x = track ? nl.ref_x[k].data() : nullptr, r.radius = &e.r[k];
+    r.xr = &xr[k], r.kin = &kin[k];
+    return r;
+  }
+
   void remove_escaped() {
     if (!sc.domain) return;
     std::vector<char> gone(b.size(), 0);
@@ -877,10 +949,19 @@ struct Simulation::Impl {
   /// Final half kick, summing the kinetic energy on the way.
   void kick_and_measure(double h) {
     double k = 0.0;
-#pragma omp parallel for schedule(static) if (b.size() > kParallelMin) reduction(+ : k)
-    for (int i = 0; i < static_cast<int>(b.size()); ++i) {
-      kick_body(i, h);
-      k += body_kinetic_energy(i);
+    const bool parallel = b.size() > kParallelMin;
+#pragma omp parallel reduction(+ : k) if (parallel)
+    {
+      const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
+      for (const auto& [first, last] : sphere_runs) {
+        const int lo = first + (last - first) * tid / nth, hi = first + (last - first) * (tid + 1) / nth;
+        if (lo < hi) k += kick_spheres(sphere_run(lo, hi, false), h, &b.mass[lo]);
+      }
+#pragma omp for schedule(static)
+      for (int ci = 0; ci < static_cast<int>(general_bodies.size()); ++ci) {
+        kick_body(general_bodies[ci], h);
+        k += body_kinetic_energy(general_bodies[ci]);
+      }
     }
     kinetic_now = k;
   }
@@ -1090,6 +1171,7 @@ void Simulation::load_checkpoint(const std::filesystem::path& path) {
   for (const auto s : m.b.shape) ok = ok && s >= 0 && s < static_cast<int>(m.sc.shapes.size());
   if (!ok) throw Error(fmt::format("dem: checkpoint '{}' does not match this scenario", path.string()));
   m.pending_new_to_old.clear();
+  m.list_wall_elements();
   m.derived_stale = true;
 }
 

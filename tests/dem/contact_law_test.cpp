@@ -99,16 +99,19 @@ TEST(ContactLaw, RollingTorqueOpposesSpin) {
   const auto t = rolling_torque(0.05, 2.0, 1e-3, spin_direction(w));
   EXPECT_NEAR(t.y(), -0.05 * 2.0 * 1e-3, 1e-18);
   EXPECT_NEAR(t.x(), 0.0, 1e-30);
-  EXPECT_NEAR(rolling_torque(0.05, 2.0, 1e-3, spin_direction(w), 4e-10).y(), -2e-5, 1e-18);  // capped at √4e-10
+  EXPECT_NEAR(rolling_torque(0.05, 2.0, 1e-3, spin_direction(w), 2e-5).y(), -2e-5, 1e-18);  // capped
   EXPECT_EQ(rolling_torque(0.05, 2.0, 1e-3, spin_direction(Eigen::Vector3d::Zero())), Eigen::Vector3d::Zero());
 }
 
-// The engine's vectorised batch kernel is the same law as evaluate_contact(), lane by lane:
-// random pairs (touching and apart, sticking and sliding, with and without a spring history).
+// The engine's vectorised batch kernel is the same law as evaluate_contact() and
+// rolling_torque(), lane by lane: random pairs (touching and apart, sticking and sliding,
+// with and without a spring history, sphere and clump elements, capped and free rolling
+// torques).
 TEST(ContactLaw, BatchKernelMatchesEvaluateContact) {
   Interaction in;
   in.restitution = 0.4;
   in.friction = 0.3;
+  in.rolling_friction = 0.2;
   const Material m{"m", 2500.0, 1e7, 0.25};
   const PairLaw law = make_pair_law(m, m, in);
   std::mt19937_64 rng(11);
@@ -116,11 +119,12 @@ TEST(ContactLaw, BatchKernelMatchesEvaluateContact) {
   auto vec = [&](double s) { return Eigen::Vector3d(s * u(rng), s * u(rng), s * u(rng)); };
   auto batch = std::make_unique<PairBatch>();
   PairBatch& b = *batch;
+  b.fill_law(law);
   const int n = 50;  // not a multiple of the vector width: the scalar tail too
   const double dt = 1e-6;
   std::vector<ContactHistory> hist(n);
-  std::vector<Eigen::Vector3d> d(n), dv(n), wi(n), wj(n);
-  std::vector<double> ri(n), rj(n), mi(n), mj(n);
+  std::vector<Eigen::Vector3d> d(n), dv(n), wi(n), wj(n), hi(n), hj(n), ai(n), aj(n);
+  std::vector<double> ri(n), rj(n), mi(n), mj(n), capi(n), capj(n);
   for (int c = 0; c < n; ++c) {
     ri[c] = 5e-4 * (1 + 0.5 * u(rng)), rj[c] = 5e-4 * (1 + 0.5 * u(rng));
     mi[c] = 1e-6 * (1.5 + u(rng)), mj[c] = 1e-6 * (1.5 + u(rng));
@@ -128,15 +132,25 @@ TEST(ContactLaw, BatchKernelMatchesEvaluateContact) {
     d[c] = (ri[c] + rj[c] + gap) * vec(1.0).normalized();
     dv[c] = vec(c % 2 ? 0.5 : 1e-3), wi[c] = vec(100), wj[c] = vec(100);  // fast pairs slide, slow ones stick
     if (c % 3) hist[c].xi = vec(1e-6);
-    b.dx[c] = d[c].x(), b.dy[c] = d[c].y(), b.dz[c] = d[c].z(), b.ri[c] = ri[c], b.rj[c] = rj[c], b.mi[c] = mi[c], b.mj[c] = mj[c];
-    b.dvx[c] = dv[c].x(), b.dvy[c] = dv[c].y(), b.dvz[c] = dv[c].z();
-    b.wix[c] = wi[c].x(), b.wiy[c] = wi[c].y(), b.wiz[c] = wi[c].z(), b.wjx[c] = wj[c].x(), b.wjy[c] = wj[c].y(), b.wjz[c] = wj[c].z();
-    b.xix[c] = hist[c].xi.x(), b.xiy[c] = hist[c].xi.y(), b.xiz[c] = hist[c].xi.z();
-    b.E_star[c] = law.E_star, b.G_star[c] = law.G_star, b.beta[c] = law.beta, b.mu[c] = law.mu;
-    b.root_st_over_sn[c] = law.root_st_over_sn;
+    hi[c] = spin_direction(vec(1.0)), hj[c] = spin_direction(vec(1.0));
+    capi[c] = c % 4 ? HUGE_VAL : 1e-8, capj[c] = c % 7 ? HUGE_VAL : 1e-8;  // some torques capped
+    ai[c] = c % 2 ? vec(3e-4) : Eigen::Vector3d::Zero(), aj[c] = c % 3 ? Eigen::Vector3d::Zero() : vec(3e-4);
   }
-  hertz_mindlin_batch(b, n, dt);
-  int touching = 0, sliding = 0;
+  auto fill = [&](PairBatch& lanes) {
+    for (int c = 0; c < n; ++c) {
+      lanes.dx[c] = d[c].x(), lanes.dy[c] = d[c].y(), lanes.dz[c] = d[c].z(), lanes.ri[c] = ri[c], lanes.rj[c] = rj[c], lanes.mi[c] = mi[c], lanes.mj[c] = mj[c];
+      lanes.dvx[c] = dv[c].x(), lanes.dvy[c] = dv[c].y(), lanes.dvz[c] = dv[c].z();
+      lanes.wix[c] = wi[c].x(), lanes.wiy[c] = wi[c].y(), lanes.wiz[c] = wi[c].z(), lanes.wjx[c] = wj[c].x(), lanes.wjy[c] = wj[c].y(), lanes.wjz[c] = wj[c].z();
+      lanes.xix[c] = hist[c].xi.x(), lanes.xiy[c] = hist[c].xi.y(), lanes.xiz[c] = hist[c].xi.z();
+      lanes.hix[c] = hi[c].x(), lanes.hiy[c] = hi[c].y(), lanes.hiz[c] = hi[c].z(), lanes.capi[c] = capi[c];
+      lanes.hjx[c] = hj[c].x(), lanes.hjy[c] = hj[c].y(), lanes.hjz[c] = hj[c].z(), lanes.capj[c] = capj[c];
+      lanes.aix[c] = ai[c].x(), lanes.aiy[c] = ai[c].y(), lanes.aiz[c] = ai[c].z(), lanes.hasi[c] = c % 2 ? 1.0 : 0.0;
+      lanes.ajx[c] = aj[c].x(), lanes.ajy[c] = aj[c].y(), lanes.ajz[c] = aj[c].z(), lanes.hasj[c] = c % 3 ? 0.0 : 1.0;
+    }
+  };
+  fill(b);
+  const int over = hertz_mindlin_batch(b, n, dt, 0.05);
+  int touching = 0, sliding = 0, capped = 0, over_expected = 0;
   for (int c = 0; c < n; ++c) {
     const double dist = d[c].norm(), delta = ri[c] + rj[c] - dist;
     const Eigen::Vector3d nrm = d[c] / dist;
@@ -150,16 +164,44 @@ TEST(ContactLaw, BatchKernelMatchesEvaluateContact) {
     const double scale = std::max(1e-12, r.force.norm());
     EXPECT_LT((f - r.force).norm(), 1e-12 * scale) << "pair " << c;
     EXPECT_LT((xi - h.xi).norm(), 1e-12 * std::max(1e-15, h.xi.norm())) << "pair " << c;
-    EXPECT_NEAR(b.fn[c], r.fn_magnitude, 1e-12 * scale) << "pair " << c;
-    EXPECT_LT((Eigen::Vector3d(b.nfx[c], b.nfy[c], b.nfz[c]) - nrm.cross(r.force)).norm(), 1e-12 * scale);
     touching += r.active;
+    over_expected += r.active && delta > 0.05 * std::min(ri[c], rj[c]);
     const Eigen::Vector3d ft = r.force - r.force.dot(nrm) * nrm;
     sliding += r.active && ft.norm() > 0.999 * law.mu * r.fn_magnitude;
+    if (!r.active) continue;
+    // Torques about the element centres: contact force at the contact point plus rolling
+    // friction with the lever from the body centre (|arm − l n| for a clump element).
+    const double lever_i = c % 2 ? (ai[c] - li * nrm).norm() : li, lever_j = c % 3 ? lj : (aj[c] + lj * nrm).norm();
+    const Eigen::Vector3d ti = -li * nrm.cross(r.force) + rolling_torque(law.mu_r, r.fn_magnitude, lever_i, hi[c], capi[c]);
+    const Eigen::Vector3d tj = -lj * nrm.cross(r.force) + rolling_torque(law.mu_r, r.fn_magnitude, lever_j, hj[c], capj[c]);
+    const double tscale = scale * 1e-3;
+    EXPECT_LT((Eigen::Vector3d(b.tix[c], b.tiy[c], b.tiz[c]) - ti).norm(), 1e-12 * tscale) << "pair " << c;
+    EXPECT_LT((Eigen::Vector3d(b.tjx[c], b.tjy[c], b.tjz[c]) - tj).norm(), 1e-12 * tscale) << "pair " << c;
+    capped += capi[c] < 1.0 && law.mu_r * r.fn_magnitude * lever_i > 1e-8;
   }
+  EXPECT_EQ(over, over_expected);
+  EXPECT_GT(over, 0);
+  EXPECT_LT(over, touching);
   EXPECT_GT(touching, 30);     // both kinds of lanes were exercised ...
   EXPECT_LT(touching, n);
   EXPECT_GT(sliding, 5);       // ... and both sides of the Coulomb cap
   EXPECT_LT(sliding, touching);
+  EXPECT_GT(capped, 0);        // ... and a capped rolling torque
+
+  // The sphere-only variant (arms = false) equals the general one on lanes without arms.
+  auto spheres = std::make_unique<PairBatch>(), general = std::make_unique<PairBatch>();
+  for (PairBatch* p : {spheres.get(), general.get()}) {
+    p->fill_law(law);
+    fill(*p);
+    for (int c = 0; c < n; ++c) p->hasi[c] = p->hasj[c] = 0.0;
+  }
+  hertz_mindlin_batch(*spheres, n, dt, 0.05, /*arms=*/false);
+  hertz_mindlin_batch(*general, n, dt, 0.05, /*arms=*/true);
+  for (int c = 0; c < n; ++c) {
+    EXPECT_EQ(spheres->tix[c], general->tix[c]) << "pair " << c;
+    EXPECT_EQ(spheres->tjz[c], general->tjz[c]) << "pair " << c;
+    EXPECT_EQ(spheres->fy[c], general->fy[c]) << "pair " << c;
+  }
 }
 
 }  // namespace

@@ -106,6 +106,7 @@ template <bool kJkr>
   const double proj2 = xi_len2 - xn * xn;
   const double keep = std::sqrt(proj2 > 0.0 ? xi_len2 / proj2 : 1.0);
   const double st = 8.0 * G_star * a;
+  const double inv_st = st > 0.0 ? 1.0 / st : 0.0;
   // √(S_t m*) = √(4G*/E*) √(S_n m*): one square root serves both dampers.
   const double ct = 2.0 * kSqrt5over6 * beta * root_st_over_sn * sqrt_sn_m;
   double ft2 = 0.0;
@@ -120,7 +121,7 @@ template <bool kJkr>
   const double scale = slide ? cap / std::sqrt(ft2) : 1.0;
   for (int d = 0; d < 3; ++d) {
     ft[d] *= scale;
-    xi[d] = slide ? (st > 0.0 ? -ft[d] / st : 0.0) : xi[d];
+    xi[d] = slide ? -ft[d] * inv_st : xi[d];
   }
   return fn;
 }
@@ -162,14 +163,18 @@ template <bool kJkr>
 /// Rolling friction torque on body i (EDEM constant directional model):
 /// τ = −μ_r |F_n| R_i ω̂_i, R_i = distance of the contact point from i's centre, ω̂_i = ω_i/|ω_i|
 /// (zero when not spinning; the engine computes it once per body and step). The magnitude is
-/// limited to √max_magnitude2 (the engine passes (|L|/dt)² so the torque cannot reverse the
-/// spin within a step; squares keep the square root off the common path).
+/// limited to max_magnitude (the engine passes |L|/dt, so the torque cannot reverse the spin
+/// within a step).
+/// Its magnitude: min(μ_r |F_n| R_i, max_magnitude) (a select, so batches vectorise).
+[[gnu::always_inline]] inline double rolling_torque_magnitude(double mu_r, double fn, double lever,
+                                                             double max_magnitude) {
+  const double mag = mu_r * fn * lever;
+  return mag > max_magnitude ? max_magnitude : mag;
+}
 [[gnu::always_inline]] inline Eigen::Vector3d rolling_torque(double mu_r, double fn, double lever,
                                                             const Eigen::Vector3d& omega_hat,
-                                                            double max_magnitude2 = HUGE_VAL) {
-  double mag = mu_r * fn * lever;
-  if (mag * mag > max_magnitude2) mag = std::sqrt(max_magnitude2);
-  return -mag * omega_hat;
+                                                            double max_magnitude = HUGE_VAL) {
+  return -rolling_torque_magnitude(mu_r, fn, lever, max_magnitude) * omega_hat;
 }
 
 /// ω/|ω|, zero for ω = 0.

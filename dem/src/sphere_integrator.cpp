@@ -1,0 +1,132 @@
+// Compiled like pair_batch.cpp: target clones for the baseline, AVX2 and AVX-512, no FMA
+// contraction, so every clone rounds exactly like the engine's scalar body path.
+#include "sphere_integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pb::dem {
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define PB_VECTOR_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
+#else
+#define PB_VECTOR_CLONES
+#endif
+
+constexpr int kChunk = 256;  // bodies per pass: the chunk's arrays stay in L1
+constexpr double kMax = std::numeric_limits<double>::max();  // |s| <= kMax: finite (false for inf and NaN)
+
+/// kick_drift_spheres on m ≤ kChunk bodies; d2 and finite get one entry per body.
+PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, double* __restrict L,
+                                       double* __restrict x, double* __restrict omega, double* __restrict q,
+                                       const double* __restrict force, const double* __restrict torque,
+                                       const double* __restrict inv_mass, const double* __restrict inv_inertia,
+                                       double* __restrict ex, const double* __restrict ref_x,
+                                       const double* __restrict radius, ElementPos* __restrict xr,
+                                       ElementKin* __restrict kin, double* __restrict d2, double* __restrict finite) {
+  const double h = 0.5 * dt;
+  for (int i = 0; i < m; ++i) {
+    const double hm = 0.5 * dt * inv_mass[i], ii = inv_inertia[3 * i];
+    double vi[3], Li[3], xi[3], wi[3];
+    for (int d = 0; d < 3; ++d) {
+      const double f = force[3 * i + d], t = torque[3 * i + d];
+      vi[d] = v[3 * i + d] + f * hm;  // kick by dt/2
+      Li[d] = L[3 * i + d] + t * h;
+      wi[d] = Li[d] * ii;
+      xi[d] = x[3 * i + d] + vi[d] * dt;  // drift
+      v[3 * i + d] = vi[d];
+      L[3 * i + d] = Li[d];
+      omega[3 * i + d] = wi[d];
+      x[3 * i + d] = xi[d];
+      ex[3 * i + d] = xi[d];
+    }
+    finite[i] = (std::abs(xi[0] + xi[1] + xi[2]) <= kMax) & (std::abs(vi[0] + vi[1] + vi[2]) <= kMax);
+    // q̇ = ½ (0, ω) q, first order, renormalised.
+    const double a0 = h * wi[0], a1 = h * wi[1], a2 = h * wi[2];
+    const double qx = q[4 * i], qy = q[4 * i + 1], qz = q[4 * i + 2], qw = q[4 * i + 3];
+    const double nx = qx + (a0 * qw + a1 * qz - a2 * qy), ny = qy + (a1 * qw + a2 * qx - a0 * qz);
+    const double nz = qz + (a2 * qw + a0 * qy - a1 * qx), nw = qw - (a0 * qx + a1 * qy + a2 * qz);
+    const double qs = 1.0 / std::sqrt(nx * nx + ny * ny + nz * nz + nw * nw);
+    q[4 * i] = nx * qs;
+    q[4 * i + 1] = ny * qs;
+    q[4 * i + 2] = nz * qs;
+    q[4 * i + 3] = nw * qs;
+    const double dx = xi[0] - ref_x[3 * i], dy = xi[1] - ref_x[3 * i + 1], dz = xi[2] - ref_x[3 * i + 2];
+    d2[i] = dx * dx + dy * dy + dz * dz;
+    // The element record at the force time.
+    xr[i].x = xi[0];
+    xr[i].y = xi[1];
+    xr[i].z = xi[2];
+    xr[i].r = radius[i];
+    double* __restrict rv = kin[i].v.data();
+    double* __restrict rw = kin[i].w.data();
+    double* __restrict rw_hat = kin[i].w_hat.data();
+    double w[3], w2 = 0.0;
+    for (int d = 0; d < 3; ++d) {
+      rv[d] = vi[d] + force[3 * i + d] * hm;
+      w[d] = (Li[d] + h * torque[3 * i + d]) * ii;
+      w2 += w[d] * w[d];
+    }
+    const double root_w2 = std::sqrt(w2);  // spin_direction(ω)
+    for (int d = 0; d < 3; ++d) {
+      rw[d] = w[d];
+      rw_hat[d] = w2 > 0.0 ? w[d] / root_w2 : 0.0;
+    }
+    kin[i].roll_cap = std::sqrt(Li[0] * Li[0] + Li[1] * Li[1] + Li[2] * Li[2]) / dt;
+  }
+}
+
+PB_VECTOR_CLONES void kick_chunk(int m, double h, double* __restrict v, double* __restrict L,
+                                 double* __restrict omega, const double* __restrict force,
+                                 const double* __restrict torque, const double* __restrict inv_mass,
+                                 const double* __restrict inv_inertia, const double* __restrict mass,
+                                 double* __restrict energy) {
+  for (int i = 0; i < m; ++i) {
+    const double hm = h * inv_mass[i], ii = inv_inertia[3 * i];
+    double v2 = 0.0, wl = 0.0;
+    for (int d = 0; d < 3; ++d) {
+      const double vd = v[3 * i + d] + force[3 * i + d] * hm;
+      const double Ld = L[3 * i + d] + torque[3 * i + d] * h;
+      const double wd = Ld * ii;
+      v[3 * i + d] = vd;
+      L[3 * i + d] = Ld;
+      omega[3 * i + d] = wd;
+      v2 += vd * vd;
+      wl += wd * Ld;
+    }
+    energy[i] = 0.5 * mass[i] * v2 + 0.5 * wl;
+  }
+}
+
+}  // namespace
+
+DriftResult kick_drift_spheres(const SphereRun& s, double dt) {
+  DriftResult out;
+  double d2[kChunk], finite[kChunk];
+  for (int c = 0; c < s.n; c += kChunk) {
+    const int m = std::min(kChunk, s.n - c);
+    kick_drift_chunk(m, dt, s.v + 3 * c, s.L + 3 * c, s.x + 3 * c, s.omega + 3 * c, s.q + 4 * c, s.force + 3 * c,
+                     s.torque + 3 * c, s.inv_mass + c, s.inv_inertia + 3 * c, s.ex + 3 * c,
+                     s.ref_x ? s.ref_x + 3 * c : s.force + 3 * c /* untracked: any read-only array */, s.radius + c, s.xr + c, s.kin + c, d2, finite);
+    for (int i = 0; i < m; ++i) {
+      if (s.ref_x) out.max_disp2 = std::max(out.max_disp2, d2[i]);
+      if (finite[i] == 0.0 && out.first_bad < 0) out.first_bad = c + i;
+    }
+  }
+  return out;
+}
+
+double kick_spheres(const SphereRun& s, double h, const double* mass) {
+  double energy[kChunk], sum = 0.0;
+  for (int c = 0; c < s.n; c += kChunk) {
+    const int m = std::min(kChunk, s.n - c);
+    kick_chunk(m, h, s.v + 3 * c, s.L + 3 * c, s.omega + 3 * c, s.force + 3 * c, s.torque + 3 * c, s.inv_mass + c,
+               s.inv_inertia + 3 * c, mass + c, energy);
+    for (int i = 0; i < m; ++i) sum += energy[i];
+  }
+  return sum;
+}
+
+}  // namespace pb::dem

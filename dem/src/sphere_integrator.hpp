@@ -1,0 +1,37 @@
+#pragma once
+// Velocity-Verlet kicks and drift of plain sphere bodies (one element at the centre,
+// isotropic inertia), a run of consecutive bodies at a time, in loops the compiler
+// vectorises: the same operations in the same order as the engine's general body path,
+// so both give the same numbers bit for bit.
+#include "element_records.hpp"
+
+namespace pb::dem {
+
+/// A run of n consecutive sphere bodies and their n consecutive elements. Body arrays hold
+/// 3 doubles per body (q: 4, in Eigen's x, y, z, w order); element arrays start at the run's
+/// first element.
+struct SphereRun {
+  int n = 0;
+  double *v, *L, *x, *omega, *q;
+  const double *force, *torque, *inv_mass, *inv_inertia;  // inv_inertia: 3 per body (isotropic: [0] used)
+  double* ex;            ///< element centres (3 per element)
+  const double* ref_x;   ///< element centres at the last neighbour build (nullptr: not tracked)
+  const double* radius;  ///< element radii
+  ElementPos* xr;
+  ElementKin* kin;       ///< v, w, w_hat and roll_cap are written; the constant fields are not
+};
+
+struct DriftResult {
+  int first_bad = -1;     ///< index in the run of the first body whose x or v is not finite
+  double max_disp2 = 0.0; ///< largest squared element displacement from ref_x
+};
+
+/// First half kick (v += F dt/2m, L += τ dt/2, ω = L/I), drift (x += v dt, q̇ = ½(0, ω)q to
+/// first order, renormalised), element centres, and the element records at the force time
+/// (v and ω predicted with the previous F and τ, ω̂, |L|/dt).
+DriftResult kick_drift_spheres(const SphereRun& run, double dt);
+
+/// Final half kick by h; returns the run's kinetic energy ½mv² + ½ω·L.
+double kick_spheres(const SphereRun& run, double h, const double* mass);
+
+}  // namespace pb::dem
