@@ -22,7 +22,8 @@ void sort_row(int* first, int* last) {
 void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& r,
                           const std::vector<int>& body, double reach, const std::vector<int>& new_to_old) {
   const int n = static_cast<int>(x.size());
-  NeighbourList old;
+  // The previous list moves to `old` (its histories are carried over below); `old` keeps its
+  // buffers between builds, so a build allocates (and page-faults) nothing once warm.
   std::swap(old.offset, offset);
   std::swap(old.j, j);
   std::swap(old.history, history);
@@ -48,15 +49,20 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
     return std::min(dims[d] - 1, static_cast<long>((p[d] - lo[d]) / cell));
   };
   const long ncell = dims[0] * dims[1] * dims[2];
-  std::vector<long> cid(n);
-  std::vector<int> start(ncell + 1, 0), items(n);
+  auto& cid = cells.id;
+  auto& start = cells.start;
+  auto& items = cells.items;
+  cid.resize(n);
+  start.assign(ncell + 1, 0);
+  items.resize(n);
   for (int i = 0; i < n; ++i) {
     cid[i] = cell_of(x[i], 0) + dims[0] * (cell_of(x[i], 1) + dims[1] * cell_of(x[i], 2));
     ++start[cid[i] + 1];
   }
   for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
   {
-    std::vector<int> fill(start.begin(), start.end() - 1);
+    auto& fill = cells.fill;
+    fill.assign(start.begin(), start.end() - 1);
     for (int i = 0; i < n; ++i) items[fill[cid[i]]++] = i;  // stable: rows stay ordered
   }
   // One pass over the cells into per-thread buffers (kept between builds: no allocation

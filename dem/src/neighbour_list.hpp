@@ -16,6 +16,15 @@ struct NeighbourList {
   std::vector<std::uint8_t> active;      ///< per pair: history in use (1 byte to test, not 32)
   std::vector<Eigen::Vector3d> ref_x;    ///< element positions at the last build
   std::vector<std::vector<int>> scratch; ///< per-thread rows during a build (not state)
+  struct Previous {                      ///< the list before the last build (buffers reused, not state)
+    std::vector<int> offset, j;
+    std::vector<ContactHistory> history;
+    std::vector<std::uint8_t> active;
+  } old;
+  struct Cells {                         ///< the linked-cell grid of the last build (not state)
+    std::vector<long> id;
+    std::vector<int> start, items, fill;
+  } cells;
 
   /// Rebuilds for elements at x with radii r and owners body; pairs closer than
   /// r_i + r_j + reach. `new_to_old[i]` maps to the element index of the previous build

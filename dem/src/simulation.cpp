@@ -644,20 +644,77 @@ struct Simulation::Impl {
   // This step's wall positions and velocities, computed once per step, not per element.
   std::vector<Eigen::Vector3d> plane_origin, plane_velocity, mesh_disp, mesh_velocity;
 
-  /// First element of thread `tid`'s share of the contact loop: shares of equal work,
-  /// counted as listed pairs plus one per element (walls, records), so that the denser
-  /// bottom of a bed does not leave one thread waiting for the other.
-  int partition_start(int tid, int threads) const {
+  /// The contact loop's shares: thread t evaluates the pairs and walls of elements
+  /// [first[t], first[t+1]) and writes forces to elements [first[t], written_end[t]) only
+  /// (its own and their partners j > i), so it clears and the reduction reads just those.
+  /// Shares of equal work, in units of a listed pair that is apart (the distance test):
+  /// kContactWork per pair in contact at the build (gather, kernel, scatter), kElementWork
+  /// per element, kWallWork per wall candidate (a scalar wall contact), so that the
+  /// compressed floor layer of a bed does not leave the other thread waiting. Counts, not
+  /// timings: the same state and thread count give the same shares and sums, bit for bit.
+  struct Partition {
+    int threads = 0;
+    long build = -1;  // stats.neighbour_builds it was made for
+    std::vector<int> first, written_end;
+  };
+  static constexpr long kContactWork = 8, kElementWork = 2, kWallWork = 12;
+  Partition part;
+
+  void partition_contacts(int threads) {
     const int ne = static_cast<int>(e.size());
-    if (tid >= threads) return ne;
-    const long total = nl.offset[ne] + static_cast<long>(ne), target = total * tid / threads;
-    int lo = 0, hi = ne;  // first i with offset[i] + i >= target
-    while (lo < hi) {
-      const int mid = (lo + hi) / 2;
-      if (nl.offset[mid] + static_cast<long>(mid) < target) lo = mid + 1;
-      else hi = mid;
+    std::vector<long> work(ne + 1, 0);
+    for (int i = 0; i < ne; ++i) {
+      long touching = 0;
+      for (int k = nl.offset[i]; k < nl.offset[i + 1]; ++k) touching += nl.active[k];
+      work[i + 1] = work[i] + (nl.offset[i + 1] - nl.offset[i]) + kContactWork * touching + kElementWork +
+                    kWallWork * (plane_cand_offset[i + 1] - plane_cand_offset[i] + static_cast<long>(mesh_candidates[i].size()));
     }
-    return lo;
+    part.first.assign(threads + 1, ne);
+    part.written_end.assign(threads, ne);
+    for (int t = 0; t < threads; ++t)
+      part.first[t] = static_cast<int>(std::lower_bound(work.begin(), work.end(), work[ne] * t / threads) - work.begin());
+    part.first[0] = 0;
+    for (int t = 0; t < threads; ++t) {
+      int hi = part.first[t + 1];
+      for (int i = part.first[t]; i < part.first[t + 1]; ++i)
+        if (nl.offset[i + 1] > nl.offset[i]) hi = std::max(hi, nl.j[nl.offset[i + 1] - 1] + 1);  // rows are sorted
+      part.written_end[t] = hi;
+    }
+    part.threads = threads;
+    part.build = stats.neighbour_builds;
+  }
+
+  /// Bodies [lo, hi) of thread tid in a team of nth: those of its share of the contact loop
+  /// (so each thread integrates the bodies whose records and forces are in its own cache;
+  /// handing them to the other core halves the speed), or an equal split while there is no
+  /// partition for this team and element count.
+  std::array<int, 2> body_share(int tid, int nth) const {
+    const int nb = static_cast<int>(b.size()), ne = static_cast<int>(e.size());
+    if (part.threads != nth || part.first.back() != ne) return {nb * tid / nth, nb * (tid + 1) / nth};
+    auto body_at = [&](int k) { return k >= ne ? nb : e.body[k]; };
+    return {tid == 0 ? 0 : body_at(part.first[tid]), body_at(part.first[tid + 1])};
+  }
+
+  /// Calls sphere(lo, hi) for the parts of the sphere runs in thread tid's body share and
+  /// general(i) for each other body in it.
+  template <class SphereFn, class GeneralFn>
+  void for_each_share(int tid, int nth, SphereFn&& sphere, GeneralFn&& general) const {
+    const auto [blo, bhi] = body_share(tid, nth);
+    for (const auto& [first, last] : sphere_runs) {
+      const int lo = std::max(first, blo), hi = std::min(last, bhi);
+      if (lo < hi) sphere(lo, hi);
+    }
+    for (auto it = std::lower_bound(general_bodies.begin(), general_bodies.end(), blo);
+         it != general_bodies.end() && *it < bhi; ++it)
+      general(*it);
+  }
+
+  /// Σ over the threads that wrote element k of buf[thread][k], in thread order.
+  Eigen::Vector3d thread_sum(const std::vector<std::vector<Eigen::Vector3d>>& buf, int k) const {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int th = 0; th < part.threads && part.first[th] <= k; ++th)
+      if (k < part.written_end[th]) sum += buf[th][k];
+    return sum;
   }
 
   /// `predicted`: the element records are already current (kick_and_drift made them).
@@ -684,19 +741,22 @@ struct Simulation::Impl {
     pair_refs.resize(threads);
     while (static_cast<int>(batches.size()) < threads) batches.push_back(std::make_unique<PairBatch>());
     const int ne = static_cast<int>(e.size());
+    if (part.threads != threads || part.build != stats.neighbour_builds) partition_contacts(threads);
     const PairLaw* uniform = single_material >= 0 ? &sc.materials.law(single_material, single_material) : nullptr;
     std::size_t n_contacts = 0;
     double worst = 0.0;
 #pragma omp parallel reduction(+ : n_contacts) reduction(max : worst) if (parallel)
     {
       const int tid = omp_get_thread_num();
-      tf[tid].assign(ne, Eigen::Vector3d::Zero());
-      tt[tid].assign(ne, Eigen::Vector3d::Zero());
+      const int begin = part.first[tid], end = part.first[tid + 1];
+      tf[tid].resize(ne);
+      tt[tid].resize(ne);
+      std::fill(tf[tid].begin() + begin, tf[tid].begin() + part.written_end[tid], Eigen::Vector3d::Zero());
+      std::fill(tt[tid].begin() + begin, tt[tid].begin() + part.written_end[tid], Eigen::Vector3d::Zero());
       Sink sink{tf[tid].data(), tt[tid].data()};
       sink.limit = sc.max_overlap;
       std::vector<MeshTouch> touches;
       std::vector<MeshContactMemory> memory;
-      const int begin = partition_start(tid, threads), end = partition_start(tid + 1, threads);
       auto& pairs = pair_refs[tid];
       collect_pairs(begin, end, pairs);
       pair_contacts(pairs, sink, *batches[tid], uniform);
@@ -709,34 +769,24 @@ struct Simulation::Impl {
       // Per body, in a fixed order over threads: gravity + Σ element forces, and the
       // element torques plus arm × force about the centre of mass.
       // Plain spheres: element k is the body, no arm.
-      for (const auto& [first, last] : sphere_runs) {
-        const int lo = first + (last - first) * tid / threads, hi = first + (last - first) * (tid + 1) / threads;
-        for (int ib = lo, k = body_first[lo]; ib < hi; ++ib, ++k) {
-          Eigen::Vector3d fe = tf[0][k], te = tt[0][k];
-          for (int th = 1; th < threads; ++th) {
-            fe += tf[th][k];
-            te += tt[th][k];
-          }
-          b.force[ib] = b.mass[ib] * sc.gravity + fe;
-          b.torque[ib] = te;
-        }
-      }
-#pragma omp for schedule(static)
-      for (int gi = 0; gi < static_cast<int>(general_bodies.size()); ++gi) {
-        const int ib = general_bodies[gi];
-        Eigen::Vector3d f = b.mass[ib] * sc.gravity, tq = Eigen::Vector3d::Zero();
-        for (int k = body_first[ib], last = body_end(ib); k < last; ++k) {
-          Eigen::Vector3d fe = tf[0][k], te = tt[0][k];
-          for (int th = 1; th < threads; ++th) {
-            fe += tf[th][k];
-            te += tt[th][k];
-          }
-          f += fe;
-          tq += kin[k].has_arm ? Eigen::Vector3d(te + kin[k].arm.cross(fe)) : te;
-        }
-        b.force[ib] = f;
-        b.torque[ib] = tq;
-      }
+      for_each_share(
+          tid, threads,
+          [&](int lo, int hi) {
+            for (int ib = lo, k = body_first[lo]; ib < hi; ++ib, ++k) {
+              b.force[ib] = b.mass[ib] * sc.gravity + thread_sum(tf, k);
+              b.torque[ib] = thread_sum(tt, k);
+            }
+          },
+          [&](int ib) {
+            Eigen::Vector3d f = b.mass[ib] * sc.gravity, tq = Eigen::Vector3d::Zero();
+            for (int k = body_first[ib], last = body_end(ib); k < last; ++k) {
+              const Eigen::Vector3d fe = thread_sum(tf, k), te = thread_sum(tt, k);
+              f += fe;
+              tq += kin[k].has_arm ? Eigen::Vector3d(te + kin[k].arm.cross(fe)) : te;
+            }
+            b.force[ib] = f;
+            b.torque[ib] = tq;
+          });
     }
     contacts = n_contacts;
     if (worst > sc.max_overlap)
@@ -771,39 +821,36 @@ struct Simulation::Impl {
     long bad = -1;
     double disp2 = 0.0;
     const bool track = nl.ref_x.size() == e.size();
-    const bool parallel = b.size() > kParallelMin;
+    const bool parallel = e.size() > kParallelMin;  // as in compute_forces: the same teams
 #pragma omp parallel reduction(max : bad, disp2) if (parallel)
     {
-      // Runs of plain spheres: the vectorised integrator, each run split over the threads.
+      // Runs of plain spheres: the vectorised integrator; clumps (and any other body): the
+      // midpoint rule for the orientation, Euler's equations through ω = R I⁻¹ Rᵀ L.
       const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
-      for (const auto& [first, last] : sphere_runs) {
-        const int lo = first + (last - first) * tid / nth, hi = first + (last - first) * (tid + 1) / nth;
-        if (lo == hi) continue;
-        const DriftResult r = kick_drift_spheres(sphere_run(lo, hi, track), dt);
-        disp2 = std::max(disp2, r.max_disp2);
-        if (r.first_bad >= 0) bad = std::max(bad, static_cast<long>(lo + r.first_bad));
-      }
-      // Clumps (and any other body): midpoint rule for the orientation, Euler's equations
-      // through ω = R I⁻¹ Rᵀ L.
-#pragma omp for schedule(static)
-      for (int ci = 0; ci < static_cast<int>(general_bodies.size()); ++ci) {
-        const int i = general_bodies[ci];
-        kick_body(i, 0.5 * dt);
-        b.x[i] += b.v[i] * dt;
-        if (!b.x[i].allFinite() || !b.v[i].allFinite()) bad = std::max(bad, static_cast<long>(i));
-        const int first = body_first[i];
-        // Midpoint rule: orientation at t + dt/2 gives ω for the full rotation.
-        const Eigen::Quaterniond q_half = (rotation_quaternion(b.omega[i] * (0.5 * dt)) * b.q[i]).normalized();
-        const Eigen::Vector3d w_half = omega_of(i, q_half);
-        b.q[i] = (rotation_quaternion(w_half * dt) * b.q[i]).normalized();
-        b.omega[i] = omega_of(i, b.q[i]);
-        const Eigen::Matrix3d R = b.q[i].toRotationMatrix();
-        const auto& s = sc.shapes[b.shape[i]];
-        for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k) e.x[first + k] = b.x[i] + R * s.spheres[k].centre;
-        if (track)
-          for (int k = first, last = body_end(i); k < last; ++k) disp2 = std::max(disp2, (e.x[k] - nl.ref_x[k]).squaredNorm());
-        refresh_records(i);
-      }
+      for_each_share(
+          tid, nth,
+          [&](int lo, int hi) {
+            const DriftResult r = kick_drift_spheres(sphere_run(lo, hi, track), dt);
+            disp2 = std::max(disp2, r.max_disp2);
+            if (r.first_bad >= 0) bad = std::max(bad, static_cast<long>(lo + r.first_bad));
+          },
+          [&](int i) {
+            kick_body(i, 0.5 * dt);
+            b.x[i] += b.v[i] * dt;
+            if (!b.x[i].allFinite() || !b.v[i].allFinite()) bad = std::max(bad, static_cast<long>(i));
+            const int first = body_first[i];
+            // Midpoint rule: orientation at t + dt/2 gives ω for the full rotation.
+            const Eigen::Quaterniond q_half = (rotation_quaternion(b.omega[i] * (0.5 * dt)) * b.q[i]).normalized();
+            const Eigen::Vector3d w_half = omega_of(i, q_half);
+            b.q[i] = (rotation_quaternion(w_half * dt) * b.q[i]).normalized();
+            b.omega[i] = omega_of(i, b.q[i]);
+            const Eigen::Matrix3d R = b.q[i].toRotationMatrix();
+            const auto& s = sc.shapes[b.shape[i]];
+            for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k) e.x[first + k] = b.x[i] + R * s.spheres[k].centre;
+            if (track)
+              for (int k = first, last = body_end(i); k < last; ++k) disp2 = std::max(disp2, (e.x[k] - nl.ref_x[k]).squaredNorm());
+            refresh_records(i);
+          });
     }
     max_disp2 = track ? disp2 : HUGE_VAL;
     if (bad >= 0)
@@ -949,19 +996,16 @@ struct Simulation::Impl {
   /// Final half kick, summing the kinetic energy on the way.
   void kick_and_measure(double h) {
     double k = 0.0;
-    const bool parallel = b.size() > kParallelMin;
+    const bool parallel = e.size() > kParallelMin;
 #pragma omp parallel reduction(+ : k) if (parallel)
     {
-      const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
-      for (const auto& [first, last] : sphere_runs) {
-        const int lo = first + (last - first) * tid / nth, hi = first + (last - first) * (tid + 1) / nth;
-        if (lo < hi) k += kick_spheres(sphere_run(lo, hi, false), h, &b.mass[lo]);
-      }
-#pragma omp for schedule(static)
-      for (int ci = 0; ci < static_cast<int>(general_bodies.size()); ++ci) {
-        kick_body(general_bodies[ci], h);
-        k += body_kinetic_energy(general_bodies[ci]);
-      }
+      for_each_share(
+          omp_get_thread_num(), omp_get_num_threads(),
+          [&](int lo, int hi) { k += kick_spheres(sphere_run(lo, hi, false), h, &b.mass[lo]); },
+          [&](int i) {
+            kick_body(i, h);
+            k += body_kinetic_energy(i);
+          });
     }
     kinetic_now = k;
   }
@@ -1172,6 +1216,7 @@ void Simulation::load_checkpoint(const std::filesystem::path& path) {
   if (!ok) throw Error(fmt::format("dem: checkpoint '{}' does not match this scenario", path.string()));
   m.pending_new_to_old.clear();
   m.list_wall_elements();
+  m.part = {};
   m.derived_stale = true;
 }
 
