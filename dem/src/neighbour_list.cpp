@@ -53,10 +53,13 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
   auto& start = cells.start;
   auto& items = cells.items;
   cid.resize(n);
+  cells.coord.resize(n);
   start.assign(ncell + 1, 0);
   items.resize(n);
   for (int i = 0; i < n; ++i) {
-    cid[i] = cell_of(x[i], 0) + dims[0] * (cell_of(x[i], 1) + dims[1] * cell_of(x[i], 2));
+    const long cx = cell_of(x[i], 0), cy = cell_of(x[i], 1), cz = cell_of(x[i], 2);
+    cells.coord[i] = {static_cast<int>(cx), static_cast<int>(cy), static_cast<int>(cz)};
+    cid[i] = cx + dims[0] * (cy + dims[1] * cz);
     ++start[cid[i] + 1];
   }
   for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
@@ -65,23 +68,42 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
     fill.assign(start.begin(), start.end() - 1);
     for (int i = 0; i < n; ++i) items[fill[cid[i]]++] = i;  // stable: rows stay ordered
   }
+  // Cell-ordered copies of what the candidate test reads, so that each row of three cells
+  // along x is one contiguous run of candidates.
+  cells.x.resize(n);
+  cells.r.resize(n);
+  cells.body.resize(n);
+  for (int k = 0; k < n; ++k) {
+    const int q = items[k];
+    cells.x[k] = x[q];
+    cells.r[k] = r[q];
+    cells.body[k] = body[q];
+  }
   // One pass over the cells into per-thread buffers (kept between builds: no allocation
-  // once warm), each row sorted as it is made, then copied into the CSR arrays.
-  auto visit = [&](int i, auto&& emit) {
-    const long cx = cell_of(x[i], 0), cy = cell_of(x[i], 1), cz = cell_of(x[i], 2);
-    for (long dz = -1; dz <= 1; ++dz)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dx = -1; dx <= 1; ++dx) {
-          const long X = cx + dx, Y = cy + dy, Z = cz + dz;
-          if (X < 0 || Y < 0 || Z < 0 || X >= dims[0] || Y >= dims[1] || Z >= dims[2]) continue;
-          const long c = X + dims[0] * (Y + dims[1] * Z);
-          for (int k = start[c]; k < start[c + 1]; ++k) {
-            const int q = items[k];
-            if (q <= i || body[q] == body[i]) continue;
-            const double lim = r[i] + r[q] + reach;
-            if ((x[q] - x[i]).squaredNorm() < lim * lim) emit(q);
-          }
+  // once warm), each row sorted as it is made, then copied into the CSR arrays. A row's
+  // partners are appended branch-free (written, then kept or overwritten): whether a
+  // candidate passes is a coin toss the branch predictor cannot learn.
+  auto visit = [&](int i, std::vector<int>& buf) {
+    const long cx = cells.coord[i][0], cy = cells.coord[i][1], cz = cells.coord[i][2];
+    const long x_lo = std::max(0L, cx - 1), x_hi = std::min(dims[0] - 1, cx + 1);
+    const Eigen::Vector3d xi = x[i];
+    const double ri = r[i];
+    const int bi = body[i];
+    for (long Z = std::max(0L, cz - 1); Z <= std::min(dims[2] - 1, cz + 1); ++Z)
+      for (long Y = std::max(0L, cy - 1); Y <= std::min(dims[1] - 1, cy + 1); ++Y) {
+        const long row = dims[0] * (Y + dims[1] * Z);
+        const int k0 = start[row + x_lo], k1 = start[row + x_hi + 1];
+        std::size_t used = buf.size();
+        buf.resize(used + (k1 - k0));
+        int* out = buf.data();
+        for (int k = k0; k < k1; ++k) {
+          const int q = items[k];
+          const double lim = ri + cells.r[k] + reach;
+          out[used] = q;
+          used += (q > i) & (cells.body[k] != bi) & ((cells.x[k] - xi).squaredNorm() < lim * lim);
         }
+        buf.resize(used);
+      }
   };
   scratch.resize(omp_get_max_threads());
 #pragma omp parallel
@@ -93,7 +115,7 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
     buf.clear();
     for (int i = begin; i < end; ++i) {
       const std::size_t row = buf.size();
-      visit(i, [&](int q) { buf.push_back(q); });
+      visit(i, buf);
       sort_row(buf.data() + row, buf.data() + buf.size());
       offset[i + 1] = static_cast<int>(buf.size() - row);
     }

@@ -2,6 +2,7 @@
 // Linked-cell neighbour list with a Verlet skin: CSR rows (i < j, different bodies), each row
 // sorted by j, with the contact history of every pair carried across rebuilds.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -23,7 +24,11 @@ struct NeighbourList {
   } old;
   struct Cells {                         ///< the linked-cell grid of the last build (not state)
     std::vector<long> id;
+    std::vector<std::array<int, 3>> coord;  ///< cell coordinates of each element
     std::vector<int> start, items, fill;
+    std::vector<Eigen::Vector3d> x;     ///< positions, radii and bodies in cell order
+    std::vector<double> r;
+    std::vector<int> body;
   } cells;
 
   /// Rebuilds for elements at x with radii r and owners body; pairs closer than

@@ -377,7 +377,8 @@ struct Simulation::Impl {
     const bool sphere = shape_is_sphere[b.shape[i]];
     const Eigen::Vector3d w = omega_of(i, b.q[i], L);
     const Eigen::Vector3d w_hat = spin_direction(w);
-    const double cap = b.L[i].norm() / dt;
+    // |L| at the force time over dt (for a sphere I|ω|, as the sphere integrator computes it)
+    const double cap = (sphere ? w.norm() * b.inertia[i].x() : L.norm()) / dt;
     const int first = body_first[i];
     const int last = sphere ? first + 1 : body_end(i);
     for (int k = first; k < last; ++k) {
@@ -867,7 +868,7 @@ struct Simulation::Impl {
     r.v = b.v[lo].data(), r.L = b.L[lo].data(), r.x = b.x[lo].data(), r.omega = b.omega[lo].data();
     r.q = b.q[lo].coeffs().data();
     r.force = b.force[lo].data(), r.torque = b.torque[lo].data();
-    r.inv_mass = &inv_mass[lo], r.inv_inertia = inv_inertia[lo].data();
+    r.inv_mass = &inv_mass[lo], r.inertia = b.inertia[lo].data(), r.inv_inertia = inv_inertia[lo].data();
     r.ex = e.x[k].data(), r.ref_x = track ? nl.ref_x[k].data() : nullptr, r.radius = &e.r[k];
     r.xr = &xr[k], r.kin = &kin[k];
     return r;

@@ -2,6 +2,8 @@
 // contraction, so every clone rounds exactly like the engine's scalar body path.
 #include "sphere_integrator.hpp"
 
+#include "pb/dem/contact_law.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -18,30 +20,37 @@ namespace {
 constexpr int kChunk = 256;  // bodies per pass: the chunk's arrays stay in L1
 constexpr double kMax = std::numeric_limits<double>::max();  // |s| <= kMax: finite (false for inf and NaN)
 
-/// kick_drift_spheres on m ≤ kChunk bodies; d2 and finite get one entry per body.
+/// kick_drift_spheres on m ≤ kChunk bodies; d2 and finite get one entry per body. Two
+/// passes: the per-component updates as flat loops over 3m doubles (the compiler vectorises
+/// them without shuffles), then per body the orientation and the element records.
 PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, double* __restrict L,
                                        double* __restrict x, double* __restrict omega, double* __restrict q,
                                        const double* __restrict force, const double* __restrict torque,
                                        const double* __restrict inv_mass, const double* __restrict inv_inertia,
-                                       double* __restrict ex, const double* __restrict ref_x,
+                                       const double* __restrict I, double* __restrict ex, const double* __restrict ref_x,
                                        const double* __restrict radius, ElementPos* __restrict xr,
                                        ElementKin* __restrict kin, double* __restrict d2, double* __restrict finite) {
   const double h = 0.5 * dt;
+  alignas(64) double hm[3 * kChunk], rv[3 * kChunk], rw[3 * kChunk], dx[3 * kChunk];
+  for (int i = 0; i < m; ++i) hm[3 * i] = hm[3 * i + 1] = hm[3 * i + 2] = 0.5 * dt * inv_mass[i];
+  for (int c = 0; c < 3 * m; ++c) {
+    const double f = force[c], t = torque[c], ii = inv_inertia[c];  // isotropic: all three equal
+    const double vc = v[c] + f * hm[c];  // kick by dt/2
+    const double Lc = L[c] + t * h;
+    const double xc = x[c] + vc * dt;    // drift
+    v[c] = vc;
+    L[c] = Lc;
+    omega[c] = Lc * ii;
+    x[c] = xc;
+    ex[c] = xc;
+    dx[c] = xc - ref_x[c];
+    rv[c] = vc + f * hm[c];        // velocity and spin predicted at the force time
+    rw[c] = (Lc + h * t) * ii;
+  }
   for (int i = 0; i < m; ++i) {
-    const double hm = 0.5 * dt * inv_mass[i], ii = inv_inertia[3 * i];
-    double vi[3], Li[3], xi[3], wi[3];
-    for (int d = 0; d < 3; ++d) {
-      const double f = force[3 * i + d], t = torque[3 * i + d];
-      vi[d] = v[3 * i + d] + f * hm;  // kick by dt/2
-      Li[d] = L[3 * i + d] + t * h;
-      wi[d] = Li[d] * ii;
-      xi[d] = x[3 * i + d] + vi[d] * dt;  // drift
-      v[3 * i + d] = vi[d];
-      L[3 * i + d] = Li[d];
-      omega[3 * i + d] = wi[d];
-      x[3 * i + d] = xi[d];
-      ex[3 * i + d] = xi[d];
-    }
+    const double* xi = x + 3 * i;
+    const double* vi = v + 3 * i;
+    const double* wi = omega + 3 * i;
     finite[i] = (std::abs(xi[0] + xi[1] + xi[2]) <= kMax) & (std::abs(vi[0] + vi[1] + vi[2]) <= kMax);
     // q̇ = ½ (0, ω) q, first order, renormalised.
     const double a0 = h * wi[0], a1 = h * wi[1], a2 = h * wi[2];
@@ -53,28 +62,21 @@ PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, d
     q[4 * i + 1] = ny * qs;
     q[4 * i + 2] = nz * qs;
     q[4 * i + 3] = nw * qs;
-    const double dx = xi[0] - ref_x[3 * i], dy = xi[1] - ref_x[3 * i + 1], dz = xi[2] - ref_x[3 * i + 2];
-    d2[i] = dx * dx + dy * dy + dz * dz;
+    d2[i] = dx[3 * i] * dx[3 * i] + dx[3 * i + 1] * dx[3 * i + 1] + dx[3 * i + 2] * dx[3 * i + 2];
     // The element record at the force time.
     xr[i].x = xi[0];
     xr[i].y = xi[1];
     xr[i].z = xi[2];
     xr[i].r = radius[i];
-    double* __restrict rv = kin[i].v.data();
-    double* __restrict rw = kin[i].w.data();
-    double* __restrict rw_hat = kin[i].w_hat.data();
-    double w[3], w2 = 0.0;
+    const double* w = rw + 3 * i;
+    const double w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    const double inv_w = inverse_spin_rate(w2);  // spin_direction(ω)
     for (int d = 0; d < 3; ++d) {
-      rv[d] = vi[d] + force[3 * i + d] * hm;
-      w[d] = (Li[d] + h * torque[3 * i + d]) * ii;
-      w2 += w[d] * w[d];
+      kin[i].v[d] = rv[3 * i + d];
+      kin[i].w[d] = w[d];
+      kin[i].w_hat[d] = w[d] * inv_w;
     }
-    const double root_w2 = std::sqrt(w2);  // spin_direction(ω)
-    for (int d = 0; d < 3; ++d) {
-      rw[d] = w[d];
-      rw_hat[d] = w2 > 0.0 ? w[d] / root_w2 : 0.0;
-    }
-    kin[i].roll_cap = std::sqrt(Li[0] * Li[0] + Li[1] * Li[1] + Li[2] * Li[2]) / dt;
+    kin[i].roll_cap = std::sqrt(w2) * I[3 * i] / dt;  // |L| = I|ω| at the force time, over dt
   }
 }
 
@@ -108,7 +110,7 @@ DriftResult kick_drift_spheres(const SphereRun& s, double dt) {
   for (int c = 0; c < s.n; c += kChunk) {
     const int m = std::min(kChunk, s.n - c);
     kick_drift_chunk(m, dt, s.v + 3 * c, s.L + 3 * c, s.x + 3 * c, s.omega + 3 * c, s.q + 4 * c, s.force + 3 * c,
-                     s.torque + 3 * c, s.inv_mass + c, s.inv_inertia + 3 * c, s.ex + 3 * c,
+                     s.torque + 3 * c, s.inv_mass + c, s.inv_inertia + 3 * c, s.inertia + 3 * c, s.ex + 3 * c,
                      s.ref_x ? s.ref_x + 3 * c : s.force + 3 * c /* untracked: any read-only array */, s.radius + c, s.xr + c, s.kin + c, d2, finite);
     for (int i = 0; i < m; ++i) {
       if (s.ref_x) out.max_disp2 = std::max(out.max_disp2, d2[i]);

@@ -13,7 +13,7 @@ namespace pb::dem {
 struct SphereRun {
   int n = 0;
   double *v, *L, *x, *omega, *q;
-  const double *force, *torque, *inv_mass, *inv_inertia;  // inv_inertia: 3 per body (isotropic: [0] used)
+  const double *force, *torque, *inv_mass, *inertia, *inv_inertia;  // (inverse) inertia: 3 per body, all equal
   double* ex;            ///< element centres (3 per element)
   const double* ref_x;   ///< element centres at the last neighbour build (nullptr: not tracked)
   const double* radius;  ///< element radii

@@ -177,10 +177,12 @@ template <bool kJkr>
   return -rolling_torque_magnitude(mu_r, fn, lever, max_magnitude) * omega_hat;
 }
 
+/// 1/|ω| (0 for ω = 0): ω̂ = ω · inverse_spin_rate(|ω|²), one division per body.
+inline double inverse_spin_rate(double w2) { return w2 > 0.0 ? 1.0 / std::sqrt(w2) : 0.0; }
+
 /// ω/|ω|, zero for ω = 0.
 inline Eigen::Vector3d spin_direction(const Eigen::Vector3d& omega) {
-  const double w2 = omega.squaredNorm();
-  return w2 > 0.0 ? Eigen::Vector3d(omega / std::sqrt(w2)) : Eigen::Vector3d::Zero();
+  return omega * inverse_spin_rate(omega.squaredNorm());
 }
 
 }  // namespace pb::dem
