@@ -72,6 +72,9 @@ struct PairRef {
   int i, k;
 };
 
+/// Bodies per block of the final half kick (as the sphere integrator's chunks).
+constexpr int kKickBlock = 256;
+
 /// Below this many elements/bodies a loop runs on one thread (fork/join costs more).
 constexpr std::size_t kParallelMin = 512;
 
@@ -719,7 +722,9 @@ struct Simulation::Impl {
   }
 
   /// `predicted`: the element records are already current (kick_and_drift made them).
-  void compute_forces(bool predicted = false) {
+  /// `kick` > 0: also the final half kick by `kick` of every body, in the same pass as its
+  /// force sum (the forces are still in cache), with the kinetic energy into kinetic_now.
+  void compute_forces(bool predicted = false, double kick = 0.0) {
     if (!predicted || derived_stale) refresh_all_records();
     plane_origin.resize(planes.size());
     plane_velocity.resize(planes.size());
@@ -745,8 +750,8 @@ struct Simulation::Impl {
     if (part.threads != threads || part.build != stats.neighbour_builds) partition_contacts(threads);
     const PairLaw* uniform = single_material >= 0 ? &sc.materials.law(single_material, single_material) : nullptr;
     std::size_t n_contacts = 0;
-    double worst = 0.0;
-#pragma omp parallel reduction(+ : n_contacts) reduction(max : worst) if (parallel)
+    double worst = 0.0, kinetic = 0.0;
+#pragma omp parallel reduction(+ : n_contacts, kinetic) reduction(max : worst) if (parallel)
     {
       const int tid = omp_get_thread_num();
       const int begin = part.first[tid], end = part.first[tid + 1];
@@ -769,13 +774,18 @@ struct Simulation::Impl {
       worst = std::max(worst, sink.worst);
       // Per body, in a fixed order over threads: gravity + Σ element forces, and the
       // element torques plus arm × force about the centre of mass.
-      // Plain spheres: element k is the body, no arm.
+      // Plain spheres: element k is the body, no arm (the kick in blocks of the sphere
+      // integrator's chunk size, while the block's forces are in the L1 cache).
       for_each_share(
           tid, threads,
           [&](int lo, int hi) {
-            for (int ib = lo, k = body_first[lo]; ib < hi; ++ib, ++k) {
-              b.force[ib] = b.mass[ib] * sc.gravity + thread_sum(tf, k);
-              b.torque[ib] = thread_sum(tt, k);
+            for (int c0 = lo; c0 < hi; c0 += kKickBlock) {
+              const int c1 = std::min(hi, c0 + kKickBlock);
+              for (int ib = c0, k = body_first[c0]; ib < c1; ++ib, ++k) {
+                b.force[ib] = b.mass[ib] * sc.gravity + thread_sum(tf, k);
+                b.torque[ib] = thread_sum(tt, k);
+              }
+              if (kick > 0.0) kinetic += kick_spheres(sphere_run(c0, c1, false), kick, &b.mass[c0]);
             }
           },
           [&](int ib) {
@@ -787,9 +797,14 @@ struct Simulation::Impl {
             }
             b.force[ib] = f;
             b.torque[ib] = tq;
+            if (kick > 0.0) {
+              kick_body(ib, kick);
+              kinetic += body_kinetic_energy(ib);
+            }
           });
     }
     contacts = n_contacts;
+    if (kick > 0.0) kinetic_now = kinetic;
     if (worst > sc.max_overlap)
       throw Error(fmt::format("dem: blow-up at t = {:.6g} s: an overlap reached {:.0f} % of a sphere radius "
                               "(limit {:.0f} %); the time step {:.3g} s is probably too large for the stiffness, "
@@ -994,23 +1009,6 @@ struct Simulation::Impl {
     return 0.5 * b.mass[i] * b.v[i].squaredNorm() + 0.5 * b.omega[i].dot(b.L[i]);
   }
 
-  /// Final half kick, summing the kinetic energy on the way.
-  void kick_and_measure(double h) {
-    double k = 0.0;
-    const bool parallel = e.size() > kParallelMin;
-#pragma omp parallel reduction(+ : k) if (parallel)
-    {
-      for_each_share(
-          omp_get_thread_num(), omp_get_num_threads(),
-          [&](int lo, int hi) { k += kick_spheres(sphere_run(lo, hi, false), h, &b.mass[lo]); },
-          [&](int i) {
-            kick_body(i, h);
-            k += body_kinetic_energy(i);
-          });
-    }
-    kinetic_now = k;
-  }
-
   void step() {
     kick_and_drift();
     t += dt;
@@ -1019,8 +1017,7 @@ struct Simulation::Impl {
     run_factories();
     if (needs_rebuild()) rebuild();
     // Bodies inserted or removed this step invalidate the velocities predicted in the drift.
-    compute_forces(/*predicted=*/!bodies_changed);
-    kick_and_measure(0.5 * dt);
+    compute_forces(/*predicted=*/!bodies_changed, /*kick=*/0.5 * dt);  // and the final half kick
     ++stats.steps;
     check_energy_surge();
   }
