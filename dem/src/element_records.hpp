@@ -9,17 +9,15 @@ struct alignas(32) ElementPos {
   double x, y, z, r;
 };
 
-/// What a contact needs of an element besides its position, refreshed every step.
+/// What a contact needs of an element besides its position, refreshed every step: one
+/// cache line (the material and, for clump elements, the arm to the body centre are kept
+/// in arrays of their own; the spin direction ω̂ is computed from w where it is used).
 struct alignas(64) ElementKin {
-  Eigen::Vector3d v;      ///< velocity of the element centre at the force evaluation time
-  Eigen::Vector3d w;      ///< angular velocity of its body
-  Eigen::Vector3d w_hat;  ///< ω/|ω| (zero when not spinning): rolling-friction direction
-  Eigen::Vector3d arm;    ///< element centre − body centre of mass
-  double m;               ///< body mass
-  double roll_cap;        ///< |L|/dt: the largest rolling torque that cannot reverse the spin
-  int material;
-  int has_arm;            ///< 1 for a clump element (the lever needs a square root); int, not bool:
-                          ///< a byte store would make the compiler reload every array pointer
+  Eigen::Vector3d v;  ///< velocity of the element centre at the force evaluation time
+  Eigen::Vector3d w;  ///< angular velocity of its body
+  double m;           ///< body mass
+  double roll_cap;    ///< |L|/dt: the largest rolling torque that cannot reverse the spin
 };
+static_assert(sizeof(ElementKin) == 64);
 
 }  // namespace pb::dem

@@ -15,9 +15,10 @@ struct PairBatch {
   alignas(64) double dvx[kSize], dvy[kSize], dvz[kSize];
   alignas(64) double wix[kSize], wiy[kSize], wiz[kSize], wjx[kSize], wjy[kSize], wjz[kSize];
   alignas(64) double xix[kSize], xiy[kSize], xiz[kSize];
-  // in, rolling friction: ω̂_i, ω̂_j, the torque caps (|L|/dt)², and for clump elements (has
-  // = 1) the arm from the body centre to the element centre (the lever is then |arm ∓ l n|).
-  alignas(64) double hix[kSize], hiy[kSize], hiz[kSize], hjx[kSize], hjy[kSize], hjz[kSize], capi[kSize], capj[kSize];  // caps: |L|/dt
+  // in, rolling friction (direction ω̂ from ω above): the torque caps |L|/dt, and for clump
+  // elements (has = 1) the arm from the body centre to the element centre (the lever is then
+  // |arm ∓ l n|).
+  alignas(64) double capi[kSize], capj[kSize];
   alignas(64) double aix[kSize], aiy[kSize], aiz[kSize], ajx[kSize], ajy[kSize], ajz[kSize], hasi[kSize], hasj[kSize];
   // in: the law of each lane (E*, G*, β, μ, √(S_t/S_n), μ_r); filled once when all lanes share one.
   alignas(64) double E_star[kSize], G_star[kSize], beta[kSize], mu[kSize], root_st_over_sn[kSize], mu_r[kSize];

@@ -335,6 +335,9 @@ struct Simulation::Impl {
   // pair instead of a dozen body arrays.
   std::vector<ElementPos> xr;
   std::vector<ElementKin> kin;
+  std::vector<int> elem_material;            // per element: its body's material
+  std::vector<int> elem_has_arm;             // per element: 1 for a clump element (int: see collect_pairs)
+  std::vector<Eigen::Vector3d> elem_arm;     // per element: centre − body centre (clumps; refreshed each step)
   std::vector<double> inv_mass;              // per body
   std::vector<Eigen::Vector3d> inv_inertia;  // per body, principal
   bool derived_stale = true;                 // bodies added/removed/loaded since the last refresh
@@ -361,15 +364,16 @@ struct Simulation::Impl {
     }
     xr.resize(e.size());
     kin.resize(e.size());
-    // A sphere's constant record fields, once (the sphere integrator writes only what changes).
+    elem_material.resize(e.size());
+    elem_arm.assign(e.size(), Eigen::Vector3d::Zero());
+    elem_has_arm.resize(e.size());
+    for (int k = 0; k < static_cast<int>(e.size()); ++k) {
+      elem_material[k] = b.material[e.body[k]];
+      elem_has_arm[k] = !shape_is_sphere[b.shape[e.body[k]]];
+    }
+    // A sphere's constant record field, once (the sphere integrator writes only what changes).
     for (const auto& [first, last] : sphere_runs)
-      for (int i = first; i < last; ++i) {
-        ElementKin& r = kin[body_first[i]];
-        r.has_arm = 0;
-        r.arm.setZero();
-        r.m = b.mass[i];
-        r.material = b.material[i];
-      }
+      for (int i = first; i < last; ++i) kin[body_first[i]].m = b.mass[i];
     derived_stale = false;
   }
 
@@ -379,7 +383,6 @@ struct Simulation::Impl {
     const Eigen::Vector3d L = b.L[i] + 0.5 * dt * b.torque[i];
     const bool sphere = shape_is_sphere[b.shape[i]];
     const Eigen::Vector3d w = omega_of(i, b.q[i], L);
-    const Eigen::Vector3d w_hat = spin_direction(w);
     // |L| at the force time over dt (for a sphere I|ω|, as the sphere integrator computes it)
     const double cap = (sphere ? w.norm() * b.inertia[i].x() : L.norm()) / dt;
     const int first = body_first[i];
@@ -387,14 +390,11 @@ struct Simulation::Impl {
     for (int k = first; k < last; ++k) {
       xr[k] = {e.x[k].x(), e.x[k].y(), e.x[k].z(), e.r[k]};
       ElementKin& r = kin[k];
-      r.has_arm = !sphere;
-      r.arm = sphere ? Eigen::Vector3d::Zero() : Eigen::Vector3d(e.x[k] - b.x[i]);
-      r.v = sphere ? v : Eigen::Vector3d(v + w.cross(r.arm));
+      elem_arm[k] = sphere ? Eigen::Vector3d::Zero() : Eigen::Vector3d(e.x[k] - b.x[i]);
+      r.v = sphere ? v : Eigen::Vector3d(v + w.cross(elem_arm[k]));
       r.w = w;
-      r.w_hat = w_hat;
       r.m = b.mass[i];
       r.roll_cap = cap;
-      r.material = b.material[i];
     }
   }
 
@@ -409,10 +409,10 @@ struct Simulation::Impl {
   }
 
   // ---- forces ------------------------------------------------------------------------
-  /// Distance from a body's centre to the contact point on its element at `lever` (element
+  /// Distance from the body's centre to the contact point on element k at `lever` (element
   /// centre to contact point) along −n: no square root for a plain sphere.
-  static double body_lever(const ElementKin& k, double lever, const Eigen::Vector3d& n) {
-    return k.has_arm ? (k.arm - lever * n).norm() : lever;
+  double body_lever(int k, double lever, const Eigen::Vector3d& n) const {
+    return elem_has_arm[k] ? (elem_arm[k] - lever * n).norm() : lever;
   }
 
   /// Accumulators of one thread: force and torque (about the element centre) per element.
@@ -429,9 +429,10 @@ struct Simulation::Impl {
 
   /// One contact between element i and a wall (plane, cylinder or mesh triangle) moving at
   /// `wall_v`; n points from the wall to i. Adds to fi/ti; false if not in contact.
-  bool wall_contact(const ElementPos& pi, const ElementKin& ki, const Eigen::Vector3d& n, double delta,
-                    const Eigen::Vector3d& wall_v, const PairLaw& law, ContactHistory& h, Eigen::Vector3d& fi,
-                    Eigen::Vector3d& ti, Sink& sink) const {
+  bool wall_contact(int i, const Eigen::Vector3d& n, double delta, const Eigen::Vector3d& wall_v, const PairLaw& law,
+                    ContactHistory& h, Eigen::Vector3d& fi, Eigen::Vector3d& ti, Sink& sink) const {
+    const ElementPos& pi = xr[i];
+    const ElementKin& ki = kin[i];
     const double li = pi.r - 0.5 * delta;
     const ContactKinematics k{n, delta, pi.r, ki.m, ki.v - li * ki.w.cross(n) - wall_v};
     const ContactResult c = evaluate_contact(law, k, dt, h);
@@ -440,7 +441,8 @@ struct Simulation::Impl {
     sink.overlap(delta, pi.r);
     fi += c.force;
     ti -= li * n.cross(c.force);
-    if (law.mu_r > 0.0) ti += rolling_torque(law.mu_r, c.fn_magnitude, body_lever(ki, li, n), ki.w_hat, ki.roll_cap);
+    if (law.mu_r > 0.0)
+      ti += rolling_torque(law.mu_r, c.fn_magnitude, body_lever(i, li, n), spin_direction(ki.w), ki.roll_cap);
     return true;
   }
 
@@ -479,10 +481,8 @@ struct Simulation::Impl {
     sink.F[j] -= f;
     sink.T[j] -= lj * nxf;
     if (law.mu_r > 0.0) {
-      const ElementKin& ki = kin[i];
-      const ElementKin& kj = kin[j];
-      sink.T[i] += rolling_torque(law.mu_r, fn, body_lever(ki, li, n), ki.w_hat, ki.roll_cap);
-      sink.T[j] += rolling_torque(law.mu_r, fn, body_lever(kj, lj, -n), kj.w_hat, kj.roll_cap);
+      sink.T[i] += rolling_torque(law.mu_r, fn, body_lever(i, li, n), spin_direction(kin[i].w), kin[i].roll_cap);
+      sink.T[j] += rolling_torque(law.mu_r, fn, body_lever(j, lj, -n), spin_direction(kin[j].w), kin[j].roll_cap);
     }
   }
 
@@ -503,7 +503,7 @@ struct Simulation::Impl {
     }
     const ElementKin& ki = kin[i];
     const ElementKin& kj = kin[j];
-    const PairLaw& law = sc.materials.law(ki.material, kj.material);
+    const PairLaw& law = sc.materials.law(elem_material[i], elem_material[j]);
     const double dist = std::sqrt(d2);
     const double delta = sum_r - dist;
     const Eigen::Vector3d n = d * (1.0 / dist);
@@ -541,7 +541,7 @@ struct Simulation::Impl {
         const int i = pairs[start].i, k = pairs[start].k, j = partner[k];
         const ElementKin& ki = ek[i];
         const ElementKin& kj = ek[j];
-        const PairLaw& law = uniform ? *uniform : sc.materials.law(ki.material, kj.material);
+        const PairLaw& law = uniform ? *uniform : sc.materials.law(elem_material[i], elem_material[j]);
         if (law.gamma > 0.0) {
           pair_contact(i, k, sink);
           continue;
@@ -557,12 +557,11 @@ struct Simulation::Impl {
         pb.wjx[n] = kj.w.x(), pb.wjy[n] = kj.w.y(), pb.wjz[n] = kj.w.z();
         const Eigen::Vector3d& xi = hist[k].xi;
         pb.xix[n] = xi.x(), pb.xiy[n] = xi.y(), pb.xiz[n] = xi.z();
-        pb.hix[n] = ki.w_hat.x(), pb.hiy[n] = ki.w_hat.y(), pb.hiz[n] = ki.w_hat.z(), pb.capi[n] = ki.roll_cap;
-        pb.hjx[n] = kj.w_hat.x(), pb.hjy[n] = kj.w_hat.y(), pb.hjz[n] = kj.w_hat.z(), pb.capj[n] = kj.roll_cap;
+        pb.capi[n] = ki.roll_cap, pb.capj[n] = kj.roll_cap;
         if (arms) {
-          pb.hasi[n] = ki.has_arm, pb.hasj[n] = kj.has_arm;
-          if (ki.has_arm) pb.aix[n] = ki.arm.x(), pb.aiy[n] = ki.arm.y(), pb.aiz[n] = ki.arm.z();
-          if (kj.has_arm) pb.ajx[n] = kj.arm.x(), pb.ajy[n] = kj.arm.y(), pb.ajz[n] = kj.arm.z();
+          pb.hasi[n] = elem_has_arm[i], pb.hasj[n] = elem_has_arm[j];
+          if (elem_has_arm[i]) pb.aix[n] = elem_arm[i].x(), pb.aiy[n] = elem_arm[i].y(), pb.aiz[n] = elem_arm[i].z();
+          if (elem_has_arm[j]) pb.ajx[n] = elem_arm[j].x(), pb.ajy[n] = elem_arm[j].y(), pb.ajz[n] = elem_arm[j].z();
         }
         if (!uniform) {
           pb.E_star[n] = law.E_star, pb.G_star[n] = law.G_star, pb.beta[n] = law.beta, pb.mu[n] = law.mu;
@@ -591,7 +590,6 @@ struct Simulation::Impl {
   /// Wall contacts of element i (planes, cylinders, meshes).
   void element_wall_contacts(int i, Sink& sink, std::vector<MeshTouch>& touches, std::vector<MeshContactMemory>& memory) {
     const ElementPos pi = xr[i];
-    const ElementKin& ki = kin[i];
     Eigen::Vector3d fi = Eigen::Vector3d::Zero(), ti = Eigen::Vector3d::Zero();
     // element–plane (and cylinder)
     const Eigen::Vector3d xi(pi.x, pi.y, pi.z);
@@ -609,7 +607,8 @@ struct Simulation::Impl {
         }
       }
       ContactHistory& h = plane_history[slot];
-      const bool in = wall_contact(pi, ki, normal, delta, plane_velocity[p], sc.materials.law(ki.material, planes[p].material), h, fi, ti, sink);
+      const bool in = wall_contact(i, normal, delta, plane_velocity[p], sc.materials.law(elem_material[i], planes[p].material),
+                                   h, fi, ti, sink);
       plane_active[slot] = in || h.bonded;
     }
     // element–mesh
@@ -627,7 +626,7 @@ struct Simulation::Impl {
           if (dist < pi.r + reach && dist > 0.0) touches.push_back({f, cp, dist});
         }
         resolve_mesh_touches(wall.mesh, p, touches);
-        const PairLaw& law = sc.materials.law(ki.material, wall.material);
+        const PairLaw& law = sc.materials.law(elem_material[i], wall.material);
         for (const auto& tch : touches) {
           const long key = (static_cast<long>(m) << 32) | tch.triangle;
           ContactHistory h;
@@ -636,7 +635,7 @@ struct Simulation::Impl {
           const double delta = pi.r - tch.distance;
           if (delta <= 0.0 && !h.bonded) continue;
           const Eigen::Vector3d n = (p - tch.cp.point) / tch.distance;
-          if (wall_contact(pi, ki, n, delta, mesh_velocity[m], law, h, fi, ti, sink)) memory.push_back({key, h});
+          if (wall_contact(i, n, delta, mesh_velocity[m], law, h, fi, ti, sink)) memory.push_back({key, h});
         }
       }
       mesh_memory[i] = memory;
@@ -651,17 +650,19 @@ struct Simulation::Impl {
   /// The contact loop's shares: thread t evaluates the pairs and walls of elements
   /// [first[t], first[t+1]) and writes forces to elements [first[t], written_end[t]) only
   /// (its own and their partners j > i), so it clears and the reduction reads just those.
-  /// Shares of equal work, in units of a listed pair that is apart (the distance test):
-  /// kContactWork per pair in contact at the build (gather, kernel, scatter), kElementWork
-  /// per element, kWallWork per wall candidate (a scalar wall contact), so that the
-  /// compressed floor layer of a bed does not leave the other thread waiting. Counts, not
-  /// timings: the same state and thread count give the same shares and sums, bit for bit.
+  /// Shares of equal work, in units of a listed pair that is apart (the distance test, a
+  /// few ns): kContactWork per pair in contact at the build (gather, kernel, scatter),
+  /// kSphereWork per plain sphere and kClumpWork per clump element (integration and
+  /// records; measured on this engine), kWallWork per wall candidate (a scalar wall contact),
+  /// so that neither the compressed floor layer of a bed nor a share with more bodies leaves
+  /// the other thread waiting. Counts, not timings: the same state and thread count give
+  /// the same shares and sums, bit for bit.
   struct Partition {
     int threads = 0;
     long build = -1;  // stats.neighbour_builds it was made for
     std::vector<int> first, written_end;
   };
-  static constexpr long kContactWork = 8, kElementWork = 2, kWallWork = 12;
+  static constexpr long kContactWork = 8, kSphereWork = 4, kClumpWork = 16, kWallWork = 12;
   Partition part;
 
   void partition_contacts(int threads) {
@@ -670,7 +671,8 @@ struct Simulation::Impl {
     for (int i = 0; i < ne; ++i) {
       long touching = 0;
       for (int k = nl.offset[i]; k < nl.offset[i + 1]; ++k) touching += nl.active[k];
-      work[i + 1] = work[i] + (nl.offset[i + 1] - nl.offset[i]) + kContactWork * touching + kElementWork +
+      work[i + 1] = work[i] + (nl.offset[i + 1] - nl.offset[i]) + kContactWork * touching +
+                    (elem_has_arm[i] ? kClumpWork : kSphereWork) +
                     kWallWork * (plane_cand_offset[i + 1] - plane_cand_offset[i] + static_cast<long>(mesh_candidates[i].size()));
     }
     part.first.assign(threads + 1, ne);
@@ -793,7 +795,7 @@ struct Simulation::Impl {
             for (int k = body_first[ib], last = body_end(ib); k < last; ++k) {
               const Eigen::Vector3d fe = thread_sum(tf, k), te = thread_sum(tt, k);
               f += fe;
-              tq += kin[k].has_arm ? Eigen::Vector3d(te + kin[k].arm.cross(fe)) : te;
+              tq += elem_has_arm[k] ? Eigen::Vector3d(te + elem_arm[k].cross(fe)) : te;
             }
             b.force[ib] = f;
             b.torque[ib] = tq;

@@ -2,8 +2,6 @@
 // contraction, so every clone rounds exactly like the engine's scalar body path.
 #include "sphere_integrator.hpp"
 
-#include "pb/dem/contact_law.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -70,11 +68,9 @@ PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, d
     xr[i].r = radius[i];
     const double* w = rw + 3 * i;
     const double w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-    const double inv_w = inverse_spin_rate(w2);  // spin_direction(ω)
     for (int d = 0; d < 3; ++d) {
       kin[i].v[d] = rv[3 * i + d];
       kin[i].w[d] = w[d];
-      kin[i].w_hat[d] = w[d] * inv_w;
     }
     kin[i].roll_cap = std::sqrt(w2) * I[3 * i] / dt;  // |L| = I|ω| at the force time, over dt
   }

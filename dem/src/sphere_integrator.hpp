@@ -18,7 +18,7 @@ struct SphereRun {
   const double* ref_x;   ///< element centres at the last neighbour build (nullptr: not tracked)
   const double* radius;  ///< element radii
   ElementPos* xr;
-  ElementKin* kin;       ///< v, w, w_hat and roll_cap are written; the constant fields are not
+  ElementKin* kin;       ///< v, w and roll_cap are written; m is constant
 };
 
 struct DriftResult {
@@ -28,7 +28,7 @@ struct DriftResult {
 
 /// First half kick (v += F dt/2m, L += τ dt/2, ω = L/I), drift (x += v dt, q̇ = ½(0, ω)q to
 /// first order, renormalised), element centres, and the element records at the force time
-/// (v and ω predicted with the previous F and τ, ω̂, |L|/dt).
+/// (v and ω predicted with the previous F and τ, |L|/dt).
 DriftResult kick_drift_spheres(const SphereRun& run, double dt);
 
 /// Final half kick by h; returns the run's kinetic energy ½mv² + ½ω·L.

@@ -132,7 +132,7 @@ TEST(ContactLaw, BatchKernelMatchesEvaluateContact) {
     d[c] = (ri[c] + rj[c] + gap) * vec(1.0).normalized();
     dv[c] = vec(c % 2 ? 0.5 : 1e-3), wi[c] = vec(100), wj[c] = vec(100);  // fast pairs slide, slow ones stick
     if (c % 3) hist[c].xi = vec(1e-6);
-    hi[c] = spin_direction(vec(1.0)), hj[c] = spin_direction(vec(1.0));
+    hi[c] = spin_direction(wi[c]), hj[c] = spin_direction(wj[c]);  // the kernel's ω̂, from ω
     capi[c] = c % 4 ? HUGE_VAL : 1e-8, capj[c] = c % 7 ? HUGE_VAL : 1e-8;  // some torques capped
     ai[c] = c % 2 ? vec(3e-4) : Eigen::Vector3d::Zero(), aj[c] = c % 3 ? Eigen::Vector3d::Zero() : vec(3e-4);
   }
@@ -142,8 +142,7 @@ TEST(ContactLaw, BatchKernelMatchesEvaluateContact) {
       lanes.dvx[c] = dv[c].x(), lanes.dvy[c] = dv[c].y(), lanes.dvz[c] = dv[c].z();
       lanes.wix[c] = wi[c].x(), lanes.wiy[c] = wi[c].y(), lanes.wiz[c] = wi[c].z(), lanes.wjx[c] = wj[c].x(), lanes.wjy[c] = wj[c].y(), lanes.wjz[c] = wj[c].z();
       lanes.xix[c] = hist[c].xi.x(), lanes.xiy[c] = hist[c].xi.y(), lanes.xiz[c] = hist[c].xi.z();
-      lanes.hix[c] = hi[c].x(), lanes.hiy[c] = hi[c].y(), lanes.hiz[c] = hi[c].z(), lanes.capi[c] = capi[c];
-      lanes.hjx[c] = hj[c].x(), lanes.hjy[c] = hj[c].y(), lanes.hjz[c] = hj[c].z(), lanes.capj[c] = capj[c];
+      lanes.capi[c] = capi[c], lanes.capj[c] = capj[c];
       lanes.aix[c] = ai[c].x(), lanes.aiy[c] = ai[c].y(), lanes.aiz[c] = ai[c].z(), lanes.hasi[c] = c % 2 ? 1.0 : 0.0;
       lanes.ajx[c] = aj[c].x(), lanes.ajy[c] = aj[c].y(), lanes.ajz[c] = aj[c].z(), lanes.hasj[c] = c % 3 ? 0.0 : 1.0;
     }
