@@ -13,9 +13,9 @@ add_library(pb_dem STATIC
 target_include_directories(pb_dem PUBLIC include PRIVATE src)
 target_link_libraries(pb_dem PUBLIC pb_core Eigen3::Eigen
   PRIVATE pb_warnings pb_vtkio yaml-cpp OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
-# The vectorised pair kernel: no errno from sqrt and no FP traps (lets sqrt, and divisions
-# under a select, vectorise), no FMA contraction
-# (every target clone then rounds exactly like the scalar path).
+# The vectorised pair kernel and sphere integrator: no errno from sqrt and no FP traps
+# (lets sqrt, and divisions under a select, vectorise), no FMA contraction (every target
+# clone then rounds exactly like the scalar path).
 set_source_files_properties(src/pair_batch.cpp src/sphere_integrator.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 # yaml-cpp is confined to scenario_yaml.cpp; VTK output goes through pb_vtkio.
 

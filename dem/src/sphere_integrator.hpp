@@ -1,8 +1,8 @@
 #pragma once
 // Velocity-Verlet kicks and drift of plain sphere bodies (one element at the centre,
 // isotropic inertia), a run of consecutive bodies at a time, in loops the compiler
-// vectorises: the same operations in the same order as the engine's general body path,
-// so both give the same numbers bit for bit.
+// vectorises. The formulas are the engine's (kick_body, refresh_records); a sphere's
+// orientation follows q̇ = ½(0, ω)q to first order, as it only labels the sphere.
 #include "element_records.hpp"
 
 namespace pb::dem {
