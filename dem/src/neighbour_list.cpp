@@ -30,7 +30,10 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
   std::swap(old.active, active);
   ref_x = x;
   offset.assign(n + 1, 0);
-  if (n == 0) return;
+  if (n == 0) {  // no elements: no pairs (j would otherwise keep the list before last)
+    j.clear(), history.clear(), active.clear();
+    return;
+  }
   double rmax = 0.0;
   Eigen::Vector3d lo = x[0], hi = x[0];
   for (int i = 0; i < n; ++i) {

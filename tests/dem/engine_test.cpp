@@ -100,10 +100,15 @@ TEST(Engine, BodiesLeavingTheDomainAreCounted) {
   s.domain = Eigen::AlignedBox3d(Eigen::Vector3d(-1, -1, -0.01), Eigen::Vector3d(1, 1, 1));
   s.particles.push_back(ball({0, 0, 0}));
   s.particles.push_back(ball({0.1, 0, 0}));
+  s.particles.push_back(ball({0.1 + 1.01e-3, 0, 0}));  // a listed pair, through several rebuilds
   Simulation sim(std::move(s));
+  EXPECT_EQ(sim.neighbour_pairs(), 1u);
   sim.run_until(0.1);
-  EXPECT_EQ(sim.stats().lost, 2);
+  EXPECT_EQ(sim.stats().lost, 3);
   EXPECT_EQ(sim.bodies().size(), 0u);
+  EXPECT_GT(sim.stats().neighbour_builds, 3);
+  EXPECT_EQ(sim.neighbour_pairs(), 0u);  // an empty system lists no pairs
+  EXPECT_EQ(sim.contact_count(), 0u);
 }
 
 TEST(Engine, RemovalKeepsTheOthersAndTheirContacts) {
