@@ -2,6 +2,8 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <string>
 
 #include "commands.hpp"
 #include "pb/core/atomic_file.hpp"
@@ -97,6 +99,10 @@ int bench_pour(const PourArgs& a) {
   const long bodies = clumps ? a.clumps : a.spheres;
   fmt::print("pour: {} {}, settle {:.3g} s, then the best of {} x {} timed steps\n", bodies,
              clumps ? "5-sphere clumps" : "spheres (d = 1 mm)", a.settle, a.repeat, a.steps);
+  // Sleeping OpenMP threads wake in ~25 µs per parallel region instead of ~3 µs spinning:
+  // multi-thread rows then measure the wake-ups (scripts/test.sh sets PASSIVE for tests).
+  if (const char* policy = std::getenv("OMP_WAIT_POLICY"); policy && std::string(policy) == "PASSIVE")
+    fmt::print("note: OMP_WAIT_POLICY=PASSIVE slows the multi-thread rows; unset it to time them\n");
   fmt::print("{:>8} {:>10} {:>10} {:>14} {:>14} {:>12}\n", "threads", "spheres", "contacts", "steps/s",
              "sphere-steps/s", "B/sphere");
   double base = 0.0;
