@@ -4,14 +4,9 @@
 #include "pair_batch.hpp"
 
 #include "pb/dem/contact_law.hpp"
+#include "vector_clones.hpp"
 
 namespace pb::dem {
-
-#if defined(__x86_64__) && defined(__GNUC__)
-#define PB_VECTOR_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
-#else
-#define PB_VECTOR_CLONES  // other targets: the compiler's own vector width
-#endif
 
 void PairBatch::fill_law(const PairLaw& law) {
   for (int c = 0; c < kSize; ++c) {

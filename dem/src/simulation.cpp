@@ -72,9 +72,6 @@ struct PairRef {
   int i, k;
 };
 
-/// Bodies per block of the final half kick (as the sphere integrator's chunks).
-constexpr int kKickBlock = 256;
-
 /// Below this many elements/bodies a loop runs on one thread (fork/join costs more).
 constexpr std::size_t kParallelMin = 512;
 
@@ -781,8 +778,8 @@ struct Simulation::Impl {
       for_each_share(
           tid, threads,
           [&](int lo, int hi) {
-            for (int c0 = lo; c0 < hi; c0 += kKickBlock) {
-              const int c1 = std::min(hi, c0 + kKickBlock);
+            for (int c0 = lo; c0 < hi; c0 += kSphereChunk) {
+              const int c1 = std::min(hi, c0 + kSphereChunk);
               for (int ib = c0, k = body_first[c0]; ib < c1; ++ib, ++k) {
                 b.force[ib] = b.mass[ib] * sc.gravity + thread_sum(tf, k);
                 b.torque[ib] = thread_sum(tt, k);

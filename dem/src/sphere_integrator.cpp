@@ -6,19 +6,14 @@
 #include <cmath>
 #include <limits>
 
+#include "vector_clones.hpp"
+
 namespace pb::dem {
 namespace {
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#define PB_VECTOR_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
-#else
-#define PB_VECTOR_CLONES
-#endif
-
-constexpr int kChunk = 256;  // bodies per pass: the chunk's arrays stay in L1
 constexpr double kMax = std::numeric_limits<double>::max();  // |s| <= kMax: finite (false for inf and NaN)
 
-/// kick_drift_spheres on m ≤ kChunk bodies; d2 and finite get one entry per body. Two
+/// kick_drift_spheres on m ≤ kSphereChunk bodies; d2 and finite get one entry per body. Two
 /// passes: the per-component updates as flat loops over 3m doubles (the compiler vectorises
 /// them without shuffles), then per body the orientation and the element records.
 PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, double* __restrict L,
@@ -29,7 +24,7 @@ PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, d
                                        const double* __restrict radius, ElementPos* __restrict xr,
                                        ElementKin* __restrict kin, double* __restrict d2, double* __restrict finite) {
   const double h = 0.5 * dt;
-  alignas(64) double hm[3 * kChunk], rv[3 * kChunk], rw[3 * kChunk], dx[3 * kChunk];
+  alignas(64) double hm[3 * kSphereChunk], rv[3 * kSphereChunk], rw[3 * kSphereChunk], dx[3 * kSphereChunk];
   for (int i = 0; i < m; ++i) hm[3 * i] = hm[3 * i + 1] = hm[3 * i + 2] = 0.5 * dt * inv_mass[i];
   for (int c = 0; c < 3 * m; ++c) {
     const double f = force[c], t = torque[c], ii = inv_inertia[c];  // isotropic: all three equal
@@ -102,12 +97,13 @@ PB_VECTOR_CLONES void kick_chunk(int m, double h, double* __restrict v, double* 
 
 DriftResult kick_drift_spheres(const SphereRun& s, double dt) {
   DriftResult out;
-  double d2[kChunk], finite[kChunk];
-  for (int c = 0; c < s.n; c += kChunk) {
-    const int m = std::min(kChunk, s.n - c);
+  double d2[kSphereChunk], finite[kSphereChunk];
+  for (int c = 0; c < s.n; c += kSphereChunk) {
+    const int m = std::min(kSphereChunk, s.n - c);
+    const double* ref_x = s.ref_x ? s.ref_x + 3 * c : s.force + 3 * c;  // untracked: any read-only array
     kick_drift_chunk(m, dt, s.v + 3 * c, s.L + 3 * c, s.x + 3 * c, s.omega + 3 * c, s.q + 4 * c, s.force + 3 * c,
-                     s.torque + 3 * c, s.inv_mass + c, s.inv_inertia + 3 * c, s.inertia + 3 * c, s.ex + 3 * c,
-                     s.ref_x ? s.ref_x + 3 * c : s.force + 3 * c /* untracked: any read-only array */, s.radius + c, s.xr + c, s.kin + c, d2, finite);
+                     s.torque + 3 * c, s.inv_mass + c, s.inv_inertia + 3 * c, s.inertia + 3 * c, s.ex + 3 * c, ref_x,
+                     s.radius + c, s.xr + c, s.kin + c, d2, finite);
     for (int i = 0; i < m; ++i) {
       if (s.ref_x) out.max_disp2 = std::max(out.max_disp2, d2[i]);
       if (finite[i] == 0.0 && out.first_bad < 0) out.first_bad = c + i;
@@ -117,9 +113,9 @@ DriftResult kick_drift_spheres(const SphereRun& s, double dt) {
 }
 
 double kick_spheres(const SphereRun& s, double h, const double* mass) {
-  double energy[kChunk], sum = 0.0;
-  for (int c = 0; c < s.n; c += kChunk) {
-    const int m = std::min(kChunk, s.n - c);
+  double energy[kSphereChunk], sum = 0.0;
+  for (int c = 0; c < s.n; c += kSphereChunk) {
+    const int m = std::min(kSphereChunk, s.n - c);
     kick_chunk(m, h, s.v + 3 * c, s.L + 3 * c, s.omega + 3 * c, s.force + 3 * c, s.torque + 3 * c, s.inv_mass + c,
                s.inv_inertia + 3 * c, mass + c, energy);
     for (int i = 0; i < m; ++i) sum += energy[i];

@@ -7,6 +7,10 @@
 
 namespace pb::dem {
 
+/// Bodies per pass of the integrator: a pass's arrays stay in the L1 cache. The engine's
+/// force sum hands the final kick blocks of this size for the same reason.
+inline constexpr int kSphereChunk = 256;
+
 /// A run of n consecutive sphere bodies and their n consecutive elements. Body arrays hold
 /// 3 doubles per body (q: 4, in Eigen's x, y, z, w order); element arrays start at the run's
 /// first element.

@@ -162,10 +162,10 @@ template <bool kJkr>
 
 /// Rolling friction torque on body i (EDEM constant directional model):
 /// τ = −μ_r |F_n| R_i ω̂_i, R_i = distance of the contact point from i's centre, ω̂_i = ω_i/|ω_i|
-/// (zero when not spinning; the engine computes it once per body and step). The magnitude is
-/// limited to max_magnitude (the engine passes |L|/dt, so the torque cannot reverse the spin
-/// within a step).
-/// Its magnitude: min(μ_r |F_n| R_i, max_magnitude) (a select, so batches vectorise).
+/// (zero when not spinning: spin_direction). The magnitude is limited to max_magnitude (the
+/// engine passes |L|/dt, so the torque cannot reverse the spin within a step).
+/// rolling_torque_magnitude: min(μ_r |F_n| R_i, max_magnitude), a select, so that the batch
+/// kernel vectorises it; rolling_torque: the torque vector for a given ω̂.
 [[gnu::always_inline]] inline double rolling_torque_magnitude(double mu_r, double fn, double lever,
                                                              double max_magnitude) {
   const double mag = mu_r * fn * lever;
