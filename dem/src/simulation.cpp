@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <cstring>
@@ -16,6 +17,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "mesh_wall.hpp"
 #include "neighbour_list.hpp"
@@ -117,6 +119,13 @@ struct Simulation::Impl {
   std::vector<std::vector<PairRef>> pair_refs;       // per-thread pairs in contact this step
   std::vector<std::unique_ptr<PairBatch>> batches;   // per-thread SoA batch for the pair kernel
   std::size_t contacts = 0;
+  /// Thread t's mark: the force pass whose contacts it has finished writing to tf[t], tt[t].
+  struct alignas(64) DoneMark {
+    std::atomic<long> pass{0};
+  };
+  std::unique_ptr<DoneMark[]> contacts_done;
+  int contacts_done_size = 0;
+  long force_pass = 0;
 
   // ---- set-up ----------------------------------------------------------------------
   void setup() {
@@ -703,6 +712,12 @@ struct Simulation::Impl {
   template <class SphereFn, class GeneralFn>
   void for_each_share(int tid, int nth, SphereFn&& sphere, GeneralFn&& general) const {
     const auto [blo, bhi] = body_share(tid, nth);
+    for_each_body(blo, bhi, sphere, general);
+  }
+
+  /// The same for the bodies [blo, bhi).
+  template <class SphereFn, class GeneralFn>
+  void for_each_body(int blo, int bhi, SphereFn&& sphere, GeneralFn&& general) const {
     for (const auto& [first, last] : sphere_runs) {
       const int lo = std::max(first, blo), hi = std::min(last, bhi);
       if (lo < hi) sphere(lo, hi);
@@ -710,6 +725,12 @@ struct Simulation::Impl {
     for (auto it = std::lower_bound(general_bodies.begin(), general_bodies.end(), blo);
          it != general_bodies.end() && *it < bhi; ++it)
       general(*it);
+  }
+
+  /// Waits until `mark` (another thread's) holds `pass`: spinning, then yielding the core.
+  static void wait_for_mark(const std::atomic<long>& mark, long pass) {
+    for (int spin = 0; mark.load(std::memory_order_acquire) != pass; ++spin)
+      if (spin >= 256) std::this_thread::yield();
   }
 
   /// Σ over the threads that wrote element k of buf[thread][k], in thread order.
@@ -748,6 +769,11 @@ struct Simulation::Impl {
     const int ne = static_cast<int>(e.size());
     if (part.threads != threads || part.build != stats.neighbour_builds) partition_contacts(threads);
     const PairLaw* uniform = single_material >= 0 ? &sc.materials.law(single_material, single_material) : nullptr;
+    if (contacts_done_size < threads) {
+      contacts_done = std::make_unique<DoneMark[]>(threads);
+      contacts_done_size = threads;
+    }
+    const long pass = ++force_pass;
     std::size_t n_contacts = 0;
     double worst = 0.0, kinetic = 0.0;
 #pragma omp parallel reduction(+ : n_contacts, kinetic) reduction(max : worst) if (parallel)
@@ -768,39 +794,49 @@ struct Simulation::Impl {
       for (auto w = std::lower_bound(wall_elements.begin(), wall_elements.end(), begin);
            w != wall_elements.end() && *w < end; ++w)
         element_wall_contacts(*w, sink, touches, memory);
-#pragma omp barrier
+      contacts_done[tid].pass.store(pass, std::memory_order_release);
       n_contacts += sink.contacts;
       worst = std::max(worst, sink.worst);
       // Per body, in a fixed order over threads: gravity + Σ element forces, and the
       // element torques plus arm × force about the centre of mass.
       // Plain spheres: element k is the body, no arm (the kick in blocks of the sphere
       // integrator's chunk size, while the block's forces are in the L1 cache).
-      for_each_share(
-          tid, threads,
-          [&](int lo, int hi) {
-            for (int c0 = lo; c0 < hi; c0 += kSphereChunk) {
-              const int c1 = std::min(hi, c0 + kSphereChunk);
-              for (int ib = c0, k = body_first[c0]; ib < c1; ++ib, ++k) {
-                b.force[ib] = b.mass[ib] * sc.gravity + thread_sum(tf, k);
-                b.torque[ib] = thread_sum(tt, k);
-              }
-              if (kick > 0.0) kinetic += kick_spheres(sphere_run(c0, c1, false), kick, &b.mass[c0]);
-            }
-          },
-          [&](int ib) {
-            Eigen::Vector3d f = b.mass[ib] * sc.gravity, tq = Eigen::Vector3d::Zero();
-            for (int k = body_first[ib], last = body_end(ib); k < last; ++k) {
-              const Eigen::Vector3d fe = thread_sum(tf, k), te = thread_sum(tt, k);
-              f += fe;
-              tq += elem_has_arm[k] ? Eigen::Vector3d(te + elem_arm[k].cross(fe)) : te;
-            }
-            b.force[ib] = f;
-            b.torque[ib] = tq;
-            if (kick > 0.0) {
-              kick_body(ib, kick);
-              kinetic += body_kinetic_energy(ib);
-            }
-          });
+      auto sum_spheres = [&](int lo, int hi) {
+        for (int c0 = lo; c0 < hi; c0 += kSphereChunk) {
+          const int c1 = std::min(hi, c0 + kSphereChunk);
+          for (int ib = c0, k = body_first[c0]; ib < c1; ++ib, ++k) {
+            b.force[ib] = b.mass[ib] * sc.gravity + thread_sum(tf, k);
+            b.torque[ib] = thread_sum(tt, k);
+          }
+          if (kick > 0.0) kinetic += kick_spheres(sphere_run(c0, c1, false), kick, &b.mass[c0]);
+        }
+      };
+      auto sum_general = [&](int ib) {
+        Eigen::Vector3d f = b.mass[ib] * sc.gravity, tq = Eigen::Vector3d::Zero();
+        for (int k = body_first[ib], last = body_end(ib); k < last; ++k) {
+          const Eigen::Vector3d fe = thread_sum(tf, k), te = thread_sum(tt, k);
+          f += fe;
+          tq += elem_has_arm[k] ? Eigen::Vector3d(te + elem_arm[k].cross(fe)) : te;
+        }
+        b.force[ib] = f;
+        b.torque[ib] = tq;
+        if (kick > 0.0) {
+          kick_body(ib, kick);
+          kinetic += body_kinetic_energy(ib);
+        }
+      };
+      // No barrier: only the threads before this one write to its elements (pairs run
+      // from i to j > i), and only below `shared`, the end of their written ranges. So the
+      // bodies above it are summed at once, and the rest once those threads have marked
+      // their contacts done (a thread that finished its contacts early sums meanwhile).
+      const auto [blo, bhi] = body_share(tid, threads);
+      int shared = 0;
+      for (int th = 0; th < tid; ++th) shared = std::max(shared, part.written_end[th]);
+      const int bmid = static_cast<int>(
+          std::lower_bound(body_first.begin() + blo, body_first.begin() + bhi, shared) - body_first.begin());
+      for_each_body(bmid, bhi, sum_spheres, sum_general);
+      for (int th = 0; th < tid; ++th) wait_for_mark(contacts_done[th].pass, pass);
+      for_each_body(blo, bmid, sum_spheres, sum_general);
     }
     contacts = n_contacts;
     if (kick > 0.0) kinetic_now = kinetic;
