@@ -667,6 +667,7 @@ struct Simulation::Impl {
     int threads = 0;
     long build = -1;  // stats.neighbour_builds it was made for
     std::vector<int> first, written_end;
+    std::vector<int> drift_first;  // bodies: the drift's shares (see drift_share)
   };
   static constexpr long kContactWork = 8, kSphereWork = 4, kClumpWork = 16, kWallWork = 12;
   Partition part;
@@ -692,14 +693,24 @@ struct Simulation::Impl {
         if (nl.offset[i + 1] > nl.offset[i]) hi = std::max(hi, nl.j[nl.offset[i + 1] - 1] + 1);  // rows are sorted
       part.written_end[t] = hi;
     }
+    // The drift's shares: equal integration cost (kSphereWork per plain sphere, kClumpWork
+    // per clump element), cut at body boundaries.
+    const int nb = static_cast<int>(b.size());
+    std::vector<long> drift(ne + 1, 0);
+    for (int i = 0; i < ne; ++i) drift[i + 1] = drift[i] + (elem_has_arm[i] ? kClumpWork : kSphereWork);
+    part.drift_first.assign(threads + 1, nb);
+    part.drift_first[0] = 0;
+    for (int t = 1; t < threads; ++t) {
+      const long k = std::lower_bound(drift.begin(), drift.end(), drift[ne] * t / threads) - drift.begin();
+      part.drift_first[t] = k >= ne ? nb : e.body[k];
+    }
     part.threads = threads;
     part.build = stats.neighbour_builds;
   }
 
-  /// Bodies [lo, hi) of thread tid in a team of nth: those of its share of the contact loop
-  /// (so each thread integrates the bodies whose records and forces are in its own cache;
-  /// handing them to the other core halves the speed), or an equal split while there is no
-  /// partition for this team and element count.
+  /// Bodies [lo, hi) whose forces thread tid in a team of nth sums (and kicks): those of its
+  /// share of the contact loop, whose forces are in its own cache and which no later thread
+  /// writes to, or an equal split while there is no partition for this team and element count.
   std::array<int, 2> body_share(int tid, int nth) const {
     const int nb = static_cast<int>(b.size()), ne = static_cast<int>(e.size());
     if (part.threads != nth || part.first.back() != ne) return {nb * tid / nth, nb * (tid + 1) / nth};
@@ -707,15 +718,19 @@ struct Simulation::Impl {
     return {tid == 0 ? 0 : body_at(part.first[tid]), body_at(part.first[tid + 1])};
   }
 
-  /// Calls sphere(lo, hi) for the parts of the sphere runs in thread tid's body share and
-  /// general(i) for each other body in it.
-  template <class SphereFn, class GeneralFn>
-  void for_each_share(int tid, int nth, SphereFn&& sphere, GeneralFn&& general) const {
-    const auto [blo, bhi] = body_share(tid, nth);
-    for_each_body(blo, bhi, sphere, general);
+  /// Bodies [lo, hi) that thread tid drifts: shares of equal integration cost. The drift is a
+  /// phase of its own (the contact loop waits for all of it), so the contact shares, which
+  /// give the thread with the floor's wall contacts fewer bodies, would leave the other
+  /// thread drifting ~20 % longer. Which thread drifts a body does not change its result.
+  std::array<int, 2> drift_share(int tid, int nth) const {
+    const int nb = static_cast<int>(b.size()), ne = static_cast<int>(e.size());
+    if (part.threads != nth || part.first.back() != ne || part.drift_first.back() != nb)
+      return {nb * tid / nth, nb * (tid + 1) / nth};
+    return {part.drift_first[tid], part.drift_first[tid + 1]};
   }
 
-  /// The same for the bodies [blo, bhi).
+  /// Calls sphere(lo, hi) for the parts of the sphere runs among the bodies [blo, bhi) and
+  /// general(i) for each other body among them.
   template <class SphereFn, class GeneralFn>
   void for_each_body(int blo, int bhi, SphereFn&& sphere, GeneralFn&& general) const {
     for (const auto& [first, last] : sphere_runs) {
@@ -878,8 +893,9 @@ struct Simulation::Impl {
       // Runs of plain spheres: the vectorised integrator; clumps (and any other body): the
       // midpoint rule for the orientation, Euler's equations through ω = R I⁻¹ Rᵀ L.
       const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
-      for_each_share(
-          tid, nth,
+      const auto [blo, bhi] = drift_share(tid, nth);
+      for_each_body(
+          blo, bhi,
           [&](int lo, int hi) {
             const DriftResult r = kick_drift_spheres(sphere_run(lo, hi, track), dt);
             disp2 = std::max(disp2, r.max_disp2);
