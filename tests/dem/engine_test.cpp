@@ -260,4 +260,46 @@ TEST(Engine, TwoThreadsAgreeWithOne) {
   EXPECT_LT(worst, 1e-12) << "m, against a radius of 5e-4 m";
 }
 
+// The force sum waits for the earlier thread's contacts only where that thread writes
+// (no barrier), the drift has shares of its own, and a clump may straddle two shares: a
+// mixed bed of spheres and dimers run twice on two threads must give the same bits, and
+// one thread the same bed up to round-off (an unsynchronised read of a half-summed force
+// would differ by a whole contact force).
+TEST(Engine, TwoThreadMixedBedIsDeterministic) {
+  Interaction in;
+  in.restitution = 0.3;
+  in.friction = 0.5;
+  Scenario s = base_scenario(in, 0.5e-3);
+  s.gravity = {0, 0, -9.81};
+  s.rayleigh_fraction = 0.2;
+  s.shapes.push_back(clump_shape("dimer", {{Eigen::Vector3d(-0.2e-3, 0, 0), 0.3e-3}, {Eigen::Vector3d(0.2e-3, 0, 0), 0.3e-3}}));
+  Wall box;
+  box.kind = Wall::Kind::box;
+  box.min = {0, 0, 0};
+  box.max = {12e-3, 12e-3, 40e-3};
+  box.material = 1;
+  s.walls.push_back(box);
+  const double pitch = 0.9995e-3;  // as above: neighbours in contact from the first step
+  for (int k = 0; k < 900; ++k)
+    s.particles.push_back(ball({(1.0 + (k % 10)) * pitch, (1.0 + (k / 10) % 10) * pitch, (0.4995 + k / 100) * pitch},
+                               Eigen::Vector3d::Zero(), k % 3 == 1 ? 1 : 0));
+  const int threads = omp_get_max_threads();
+  auto run = [&](int n) {
+    omp_set_num_threads(n);
+    Simulation sim(s);
+    for (int k = 0; k < 300; ++k) sim.step();
+    omp_set_num_threads(threads);
+    return std::make_pair(sim.bodies().x, sim.bodies().L);
+  };
+  const auto two_a = run(2), two_b = run(2), one = run(1);
+  ASSERT_EQ(two_a.first.size(), 900u);
+  for (std::size_t i = 0; i < two_a.first.size(); ++i) {
+    ASSERT_EQ(two_a.first[i], two_b.first[i]) << "body " << i;
+    ASSERT_EQ(two_a.second[i], two_b.second[i]) << "body " << i;
+  }
+  double worst = 0.0;
+  for (std::size_t i = 0; i < one.first.size(); ++i) worst = std::max(worst, (one.first[i] - two_a.first[i]).norm());
+  EXPECT_LT(worst, 1e-12) << "m, against a radius of 5e-4 m";
+}
+
 }  // namespace
