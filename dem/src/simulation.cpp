@@ -31,11 +31,20 @@
 namespace pb::dem {
 namespace {
 
-/// exp map: rotation by the vector θ = ω dt, as a unit quaternion.
+/// exp map: rotation by the vector θ = ω dt, as a unit quaternion (cos ½|θ|, sin ½|θ| θ̂).
+/// A step turns a body by far less than 0.01 rad: there the Taylor series of sin and cos to
+/// x⁵ and x⁶ (truncation below 10⁻²⁰ relative) replace a libm sincos, the clump drift's
+/// largest single cost.
 Eigen::Quaterniond rotation_quaternion(const Eigen::Vector3d& theta) {
   const double angle = theta.norm();
   if (angle < 1e-300) return Eigen::Quaterniond::Identity();
-  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, theta / angle));
+  const double x = 0.5 * angle;
+  if (x > 5e-3) return Eigen::Quaterniond(Eigen::AngleAxisd(angle, theta / angle));
+  const double x2 = x * x;
+  const double c = 1.0 - x2 * (1.0 / 2 - x2 * (1.0 / 24 - x2 * (1.0 / 720)));
+  const double sinc = 1.0 - x2 * (1.0 / 6 - x2 * (1.0 / 120));  // sin(x)/x
+  const Eigen::Vector3d v = theta * (0.5 * sinc);                // sin(x) θ̂ = sin(x)/x · θ/2
+  return Eigen::Quaterniond(c, v.x(), v.y(), v.z());
 }
 
 /// Analytic wall: a plane (radius 0; normal towards the particles) or the inside of an
@@ -384,11 +393,11 @@ struct Simulation::Impl {
   }
 
   /// Predicted velocities of body i and the records of its elements (positions current).
-  void refresh_records(int i) {
+  void refresh_records(int i, const Eigen::Matrix3d* R = nullptr) {  // R: b.q[i]'s matrix, if at hand
     const Eigen::Vector3d v = b.v[i] + b.force[i] * (0.5 * dt * inv_mass[i]);
     const Eigen::Vector3d L = b.L[i] + 0.5 * dt * b.torque[i];
     const bool sphere = shape_is_sphere[b.shape[i]];
-    const Eigen::Vector3d w = omega_of(i, b.q[i], L);
+    const Eigen::Vector3d w = R ? omega_of(i, *R, L) : omega_of(i, b.q[i], L);
     // |L| at the force time over dt (for a sphere I|ω|, as the sphere integrator computes it)
     const double cap = (sphere ? w.norm() * b.inertia[i].x() : L.norm()) / dt;
     const int first = body_first[i];
@@ -866,7 +875,11 @@ struct Simulation::Impl {
   /// World angular velocity from angular momentum: ω = R I⁻¹ Rᵀ L.
   [[gnu::always_inline]] Eigen::Vector3d omega_of(int i, const Eigen::Quaterniond& q, const Eigen::Vector3d& L) const {
     if (shape_is_sphere[b.shape[i]]) return L * inv_inertia[i].x();
-    const Eigen::Matrix3d R = q.toRotationMatrix();
+    return omega_of(i, q.toRotationMatrix(), L);
+  }
+  /// The same with the rotation matrix R of the orientation already at hand.
+  [[gnu::always_inline]] Eigen::Vector3d omega_of(int i, const Eigen::Matrix3d& R, const Eigen::Vector3d& L) const {
+    if (shape_is_sphere[b.shape[i]]) return L * inv_inertia[i].x();
     return R * (R.transpose() * L).cwiseProduct(inv_inertia[i]);
   }
   Eigen::Vector3d omega_of(int i, const Eigen::Quaterniond& q) const { return omega_of(i, q, b.L[i]); }
@@ -910,13 +923,13 @@ struct Simulation::Impl {
             const Eigen::Quaterniond q_half = (rotation_quaternion(b.omega[i] * (0.5 * dt)) * b.q[i]).normalized();
             const Eigen::Vector3d w_half = omega_of(i, q_half);
             b.q[i] = (rotation_quaternion(w_half * dt) * b.q[i]).normalized();
-            b.omega[i] = omega_of(i, b.q[i]);
-            const Eigen::Matrix3d R = b.q[i].toRotationMatrix();
+            const Eigen::Matrix3d R = b.q[i].toRotationMatrix();  // once for ω, the elements and the records
+            b.omega[i] = omega_of(i, R, b.L[i]);
             const auto& s = sc.shapes[b.shape[i]];
             for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k) e.x[first + k] = b.x[i] + R * s.spheres[k].centre;
             if (track)
               for (int k = first, last = body_end(i); k < last; ++k) disp2 = std::max(disp2, (e.x[k] - nl.ref_x[k]).squaredNorm());
-            refresh_records(i);
+            refresh_records(i, &R);
           });
     }
     max_disp2 = track ? disp2 : HUGE_VAL;
