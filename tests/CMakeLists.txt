@@ -17,6 +17,7 @@ gtest_discover_tests(pb_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 add_executable(pb_dem_tests
   dem/impact_test.cpp
   dem/contact_law_test.cpp
+  dem/rotation_test.cpp
   dem/scenario_physics_test.cpp
   dem/engine_test.cpp
   dem/scenario_file_test.cpp
