@@ -15,6 +15,6 @@ find_liggghts() {
   export LD_LIBRARY_PATH="$root/usr/lib/x86_64-linux-gnu${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
   LIGGGHTS=$root/usr/bin/liggghts
   local banner
-  banner=$("$LIGGGHTS" -h 2>&1 || true)  # -h prints the help and exits 1
+  banner=$("$LIGGGHTS" -log none -h 2>&1 || true)  # -h prints the help and exits 1
   [[ $banner == *LIGGGHTS* ]] || { echo "liggghts_env.sh: $LIGGGHTS does not run (missing libraries? ldd it)" >&2; exit 1; }
 }
