@@ -18,25 +18,33 @@ void PairBatch::fill_law(const PairLaw& law) {
 
 namespace {
 
-template <bool kArms>
+/// kWall: lanes are element–wall contacts (see hertz_mindlin_wall_batch): the normal is
+/// given, R* and m* are the element's, and the wall takes no torque.
+template <bool kArms, bool kWall = false>
 [[gnu::always_inline]] inline int batch_lanes(PairBatch& b, int n, double dt, double overlap_limit) {
   int over = 0;
   for (int c = 0; c < n; ++c) {
-    const double d2 = b.dx[c] * b.dx[c] + b.dy[c] * b.dy[c] + b.dz[c] * b.dz[c];
-    const double dist = std::sqrt(d2);
-    const double inv = 1.0 / dist;
-    const double nrm[3] = {b.dx[c] * inv, b.dy[c] * inv, b.dz[c] * inv};
-    const double sum_r = b.ri[c] + b.rj[c];
-    const double delta = sum_r - dist;
+    double nrm[3], delta;
+    if constexpr (kWall) {
+      nrm[0] = b.dx[c], nrm[1] = b.dy[c], nrm[2] = b.dz[c];
+      delta = b.ri[c] - b.rj[c];  // rj: the centre's distance to the wall
+    } else {
+      const double d2 = b.dx[c] * b.dx[c] + b.dy[c] * b.dy[c] + b.dz[c] * b.dz[c];
+      const double dist = std::sqrt(d2);
+      const double inv = 1.0 / dist;
+      nrm[0] = b.dx[c] * inv, nrm[1] = b.dy[c] * inv, nrm[2] = b.dz[c] * inv;
+      delta = b.ri[c] + b.rj[c] - dist;
+    }
     const bool touching = delta > 0.0;
     const double overlap = touching ? delta : 0.0;
-    const double li = b.ri[c] - 0.5 * delta, lj = b.rj[c] - 0.5 * delta;  // centre → contact point
-    // v_rel = (v_i − v_j) − (l_i ω_i + l_j ω_j) × n
-    const double ax = li * b.wix[c] + lj * b.wjx[c], ay = li * b.wiy[c] + lj * b.wjy[c], az = li * b.wiz[c] + lj * b.wjz[c];
+    const double li = b.ri[c] - 0.5 * delta, lj = kWall ? 0.0 : b.rj[c] - 0.5 * delta;  // centre → contact point
+    // v_rel = (v_i − v_j) − (l_i ω_i + l_j ω_j) × n  (a wall: v_j its velocity, ω_j = 0)
+    double ax = li * b.wix[c], ay = li * b.wiy[c], az = li * b.wiz[c];
+    if constexpr (!kWall) ax += lj * b.wjx[c], ay += lj * b.wjy[c], az += lj * b.wjz[c];
     const double v[3] = {b.dvx[c] - (ay * nrm[2] - az * nrm[1]), b.dvy[c] - (az * nrm[0] - ax * nrm[2]),
                          b.dvz[c] - (ax * nrm[1] - ay * nrm[0])};
-    const double R_eff = b.ri[c] * b.rj[c] / sum_r;
-    const double m_eff = b.mi[c] * b.mj[c] / (b.mi[c] + b.mj[c]);
+    const double R_eff = kWall ? b.ri[c] : b.ri[c] * b.rj[c] / (b.ri[c] + b.rj[c]);
+    const double m_eff = kWall ? b.mi[c] : b.mi[c] * b.mj[c] / (b.mi[c] + b.mj[c]);
     const double a = std::sqrt(R_eff * overlap);
     const double fn_el = 4.0 / 3.0 * b.E_star[c] * a * overlap;  // = 4/3 E* √R* δ^{3/2}
     double xi[3] = {b.xix[c], b.xiy[c], b.xiz[c]}, ft[3], f_cap;
@@ -56,25 +64,29 @@ template <bool kArms>
     double lever_i = li, lever_j = lj;
     if constexpr (kArms) {
       const double pix = b.aix[c] - li * nrm[0], piy = b.aiy[c] - li * nrm[1], piz = b.aiz[c] - li * nrm[2];
-      const double pjx = b.ajx[c] + lj * nrm[0], pjy = b.ajy[c] + lj * nrm[1], pjz = b.ajz[c] + lj * nrm[2];
       lever_i = b.hasi[c] != 0.0 ? std::sqrt(pix * pix + piy * piy + piz * piz) : li;
-      lever_j = b.hasj[c] != 0.0 ? std::sqrt(pjx * pjx + pjy * pjy + pjz * pjz) : lj;
+      if constexpr (!kWall) {
+        const double pjx = b.ajx[c] + lj * nrm[0], pjy = b.ajy[c] + lj * nrm[1], pjz = b.ajz[c] + lj * nrm[2];
+        lever_j = b.hasj[c] != 0.0 ? std::sqrt(pjx * pjx + pjy * pjy + pjz * pjz) : lj;
+      }
     }
     const double fn_abs = touching ? f_cap : 0.0;
     const double mag_i = rolling_torque_magnitude(b.mu_r[c], fn_abs, lever_i, b.capi[c]);
-    const double mag_j = rolling_torque_magnitude(b.mu_r[c], fn_abs, lever_j, b.capj[c]);
     // ω̂ = ω/|ω| (spin_direction), scaled by the magnitude: −mag ω̂.
     const double si = mag_i * inverse_spin_rate(b.wix[c] * b.wix[c] + b.wiy[c] * b.wiy[c] + b.wiz[c] * b.wiz[c]);
-    const double sj = mag_j * inverse_spin_rate(b.wjx[c] * b.wjx[c] + b.wjy[c] * b.wjy[c] + b.wjz[c] * b.wjz[c]);
     b.tix[c] = -si * b.wix[c] - li * nf[0];
     b.tiy[c] = -si * b.wiy[c] - li * nf[1];
     b.tiz[c] = -si * b.wiz[c] - li * nf[2];
-    b.tjx[c] = -sj * b.wjx[c] - lj * nf[0];
-    b.tjy[c] = -sj * b.wjy[c] - lj * nf[1];
-    b.tjz[c] = -sj * b.wjz[c] - lj * nf[2];
+    if constexpr (!kWall) {
+      const double mag_j = rolling_torque_magnitude(b.mu_r[c], fn_abs, lever_j, b.capj[c]);
+      const double sj = mag_j * inverse_spin_rate(b.wjx[c] * b.wjx[c] + b.wjy[c] * b.wjy[c] + b.wjz[c] * b.wjz[c]);
+      b.tjx[c] = -sj * b.wjx[c] - lj * nf[0];
+      b.tjy[c] = -sj * b.wjy[c] - lj * nf[1];
+      b.tjz[c] = -sj * b.wjz[c] - lj * nf[2];
+    }
     b.delta[c] = delta;
     b.touching[c] = touching ? 1.0 : 0.0;
-    over += touching && delta > overlap_limit * std::min(b.ri[c], b.rj[c]);
+    over += touching && delta > overlap_limit * (kWall ? b.ri[c] : std::min(b.ri[c], b.rj[c]));
   }
   return over;
 }
@@ -86,7 +98,18 @@ PB_VECTOR_CLONES int batch_with_arms(PairBatch& b, int n, double dt, double over
   return batch_lanes<true>(b, n, dt, overlap_limit);
 }
 
+PB_VECTOR_CLONES int batch_walls(PairBatch& b, int n, double dt, double overlap_limit) {
+  return batch_lanes<false, true>(b, n, dt, overlap_limit);
+}
+PB_VECTOR_CLONES int batch_walls_with_arms(PairBatch& b, int n, double dt, double overlap_limit) {
+  return batch_lanes<true, true>(b, n, dt, overlap_limit);
+}
+
 }  // namespace
+
+int hertz_mindlin_wall_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms) {
+  return arms ? batch_walls_with_arms(b, n, dt, overlap_limit) : batch_walls(b, n, dt, overlap_limit);
+}
 
 int hertz_mindlin_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms) {
   return arms ? batch_with_arms(b, n, dt, overlap_limit) : batch_spheres(b, n, dt, overlap_limit);

@@ -39,4 +39,11 @@ struct PairBatch {
 /// has/arm; without it every lever is the sphere's own l = r − δ/2).
 int hertz_mindlin_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms = true);
 
+/// The same for element–wall contacts (plane and cylinder walls): per lane (dx, dy, dz) is
+/// the unit normal from the wall to the element, rj the centre's distance to the wall, dv
+/// the element's velocity minus the wall's; R* = ri and m* = mi (a wall of infinite radius
+/// and mass); mj, ω_j, capj and the j arm are not read, nor tj written (a wall takes no
+/// torque). The overlap limit is relative to ri.
+int hertz_mindlin_wall_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms = true);
+
 }  // namespace pb::dem

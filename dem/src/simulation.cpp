@@ -112,6 +112,7 @@ struct Simulation::Impl {
   std::vector<std::vector<Eigen::Vector3d>> tf, tt;  // per-thread force/torque buffers
   std::vector<std::vector<PairRef>> pair_refs;       // per-thread pairs in contact this step
   std::vector<std::unique_ptr<PairBatch>> batches;   // per-thread SoA batch for the pair kernel
+  std::vector<std::unique_ptr<PairBatch>> wall_batches;  // and for the plane-wall kernel
   std::size_t contacts = 0;
   /// Thread t's mark: the force pass whose contacts it has finished writing to tf[t], tt[t].
   struct alignas(64) DoneMark {
@@ -587,31 +588,87 @@ struct Simulation::Impl {
     }
   }
 
-  /// Wall contacts of element i (planes, cylinders, meshes).
-  void element_wall_contacts(int i, Sink& sink, std::vector<MeshTouch>& touches, std::vector<MeshContactMemory>& memory) {
-    const ElementPos pi = xr[i];
-    Eigen::Vector3d fi = Eigen::Vector3d::Zero(), ti = Eigen::Vector3d::Zero();
-    // element–plane (and cylinder)
-    const Eigen::Vector3d xi(pi.x, pi.y, pi.z);
-    for (int q = plane_cand_offset[i]; q < plane_cand_offset[i + 1]; ++q) {
-      const int p = plane_cand[q];
-      Eigen::Vector3d normal;
-      const double delta = pi.r - planes[p].gap(xi, plane_origin[p], normal);
-      const std::size_t slot = i * planes.size() + p;
-      if (delta <= 0.0) {  // apart: touch the history only if it is in use
-        if (!plane_active[slot]) continue;
-        if (!plane_history[slot].bonded) {
-          plane_history[slot] = ContactHistory{};
-          plane_active[slot] = 0;
+  /// Plane and cylinder wall contacts of the wall elements in [begin, end): Hertz–Mindlin
+  /// contacts gathered into batches for the vectorised wall kernel, JKR ones one by one
+  /// (wall_contact); the results added to the sums in the contacts' order.
+  void plane_contacts(int begin, int end, Sink& sink, PairBatch& pb) {
+    if (planes.empty()) return;
+    const bool arms = !general_bodies.empty();
+    pb.uniform_law = nullptr;  // the law goes per lane (wall materials differ from the particles')
+    int n = 0;
+    int lane_i[PairBatch::kSize];
+    std::size_t lane_slot[PairBatch::kSize];
+    auto flush = [&] {
+      if (hertz_mindlin_wall_batch(pb, n, dt, sink.limit, arms) > 0)
+        for (int c = 0; c < n; ++c)
+          if (pb.touching[c] != 0.0) sink.overlap(pb.delta[c], pb.ri[c]);
+      for (int c = 0; c < n; ++c) {
+        const int i = lane_i[c];
+        const std::size_t slot = lane_slot[c];
+        plane_history[slot].xi = {pb.xix[c], pb.xiy[c], pb.xiz[c]};
+        const bool touching = pb.touching[c] != 0.0;
+        plane_active[slot] = touching;
+        if (!touching) continue;
+        ++sink.contacts;
+        sink.F[i] += Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
+        sink.T[i] += Eigen::Vector3d(pb.tix[c], pb.tiy[c], pb.tiz[c]);
+      }
+      n = 0;
+    };
+    for (auto w = std::lower_bound(wall_elements.begin(), wall_elements.end(), begin);
+         w != wall_elements.end() && *w < end; ++w) {
+      const int i = *w;
+      const ElementPos pi = xr[i];
+      const ElementKin& ki = kin[i];
+      const Eigen::Vector3d xi(pi.x, pi.y, pi.z);
+      for (int q = plane_cand_offset[i]; q < plane_cand_offset[i + 1]; ++q) {
+        const int p = plane_cand[q];
+        Eigen::Vector3d normal;
+        const double gap = planes[p].gap(xi, plane_origin[p], normal);
+        const double delta = pi.r - gap;
+        const std::size_t slot = i * planes.size() + p;
+        if (delta <= 0.0) {  // apart: touch the history only if it is in use
+          if (!plane_active[slot]) continue;
+          if (!plane_history[slot].bonded) {
+            plane_history[slot] = ContactHistory{};
+            plane_active[slot] = 0;
+            continue;
+          }
+        }
+        const PairLaw& law = sc.materials.law(elem_material[i], planes[p].material);
+        if (law.gamma > 0.0) {
+          ContactHistory& h = plane_history[slot];
+          const bool in = wall_contact(i, normal, delta, plane_velocity[p], law, h, sink.F[i], sink.T[i], sink);
+          plane_active[slot] = in || h.bonded;
           continue;
         }
+        lane_i[n] = i;
+        lane_slot[n] = slot;
+        pb.dx[n] = normal.x(), pb.dy[n] = normal.y(), pb.dz[n] = normal.z();
+        pb.ri[n] = pi.r, pb.rj[n] = gap, pb.mi[n] = ki.m;
+        const Eigen::Vector3d dv = ki.v - plane_velocity[p];
+        pb.dvx[n] = dv.x(), pb.dvy[n] = dv.y(), pb.dvz[n] = dv.z();
+        pb.wix[n] = ki.w.x(), pb.wiy[n] = ki.w.y(), pb.wiz[n] = ki.w.z();
+        const Eigen::Vector3d& hxi = plane_history[slot].xi;
+        pb.xix[n] = hxi.x(), pb.xiy[n] = hxi.y(), pb.xiz[n] = hxi.z();
+        pb.capi[n] = ki.roll_cap;
+        if (arms) {
+          pb.hasi[n] = elem_has_arm[i];
+          if (elem_has_arm[i]) pb.aix[n] = elem_arm[i].x(), pb.aiy[n] = elem_arm[i].y(), pb.aiz[n] = elem_arm[i].z();
+        }
+        pb.E_star[n] = law.E_star, pb.G_star[n] = law.G_star, pb.beta[n] = law.beta, pb.mu[n] = law.mu;
+        pb.root_st_over_sn[n] = law.root_st_over_sn, pb.mu_r[n] = law.mu_r;
+        if (++n == PairBatch::kSize) flush();
       }
-      ContactHistory& h = plane_history[slot];
-      const bool in = wall_contact(i, normal, delta, plane_velocity[p], sc.materials.law(elem_material[i], planes[p].material),
-                                   h, fi, ti, sink);
-      plane_active[slot] = in || h.bonded;
     }
-    // element–mesh
+    if (n > 0) flush();
+  }
+
+  /// Mesh wall contacts of element i.
+  void element_mesh_contacts(int i, Sink& sink, std::vector<MeshTouch>& touches, std::vector<MeshContactMemory>& memory) {
+    const ElementPos pi = xr[i];
+    Eigen::Vector3d fi = Eigen::Vector3d::Zero(), ti = Eigen::Vector3d::Zero();
+    const Eigen::Vector3d xi(pi.x, pi.y, pi.z);
     if (!mesh_candidates[i].empty() || !mesh_memory[i].empty()) {
       memory.clear();
       for (std::size_t m = 0; m < meshes.size(); ++m) {
@@ -775,6 +832,7 @@ struct Simulation::Impl {
     tt.resize(threads);
     pair_refs.resize(threads);
     while (static_cast<int>(batches.size()) < threads) batches.push_back(std::make_unique<PairBatch>());
+    while (static_cast<int>(wall_batches.size()) < threads) wall_batches.push_back(std::make_unique<PairBatch>());
     const int ne = static_cast<int>(e.size());
     if (part.threads != threads || part.build != stats.neighbour_builds) partition_contacts(threads);
     const PairLaw* uniform = single_material >= 0 ? &sc.materials.law(single_material, single_material) : nullptr;
@@ -800,9 +858,11 @@ struct Simulation::Impl {
       auto& pairs = pair_refs[tid];
       collect_pairs(begin, end, pairs);
       pair_contacts(pairs, sink, *batches[tid], uniform);
-      for (auto w = std::lower_bound(wall_elements.begin(), wall_elements.end(), begin);
-           w != wall_elements.end() && *w < end; ++w)
-        element_wall_contacts(*w, sink, touches, memory);
+      plane_contacts(begin, end, sink, *wall_batches[tid]);
+      if (!meshes.empty())
+        for (auto w = std::lower_bound(wall_elements.begin(), wall_elements.end(), begin);
+             w != wall_elements.end() && *w < end; ++w)
+          element_mesh_contacts(*w, sink, touches, memory);
       contacts_done[tid].pass.store(pass, std::memory_order_release);
       n_contacts += sink.contacts;
       worst = std::max(worst, sink.worst);

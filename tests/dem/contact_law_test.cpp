@@ -203,4 +203,68 @@ TEST(ContactLaw, BatchKernelMatchesEvaluateContact) {
   }
 }
 
+// The wall variant: lanes are element–wall contacts with the normal and the centre's
+// distance given; R* = r and m* = m (the wall of infinite radius and mass, as the engine's
+// scalar wall contact), torque on the element only.
+TEST(ContactLaw, WallBatchKernelMatchesEvaluateContact) {
+  Interaction in;
+  in.restitution = 0.4;
+  in.friction = 0.3;
+  in.rolling_friction = 0.2;
+  const Material m{"m", 2500.0, 1e7, 0.25}, wall{"wall", 1190.0, 1.2e9, 0.37};
+  const PairLaw law = make_pair_law(m, wall, in);
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto vec = [&](double s) { return Eigen::Vector3d(s * u(rng), s * u(rng), s * u(rng)); };
+  auto batch = std::make_unique<PairBatch>();
+  PairBatch& b = *batch;
+  const int n = 45;
+  const double dt = 1e-6;
+  std::vector<ContactHistory> hist(n);
+  std::vector<Eigen::Vector3d> nrm(n), dv(n), w(n), arm(n);
+  std::vector<double> r(n), mass(n), gap(n), cap(n);
+  for (int c = 0; c < n; ++c) {
+    r[c] = 5e-4 * (1 + 0.5 * u(rng)), mass[c] = 1e-6 * (1.5 + u(rng));
+    gap[c] = r[c] + (c % 6 == 0 ? 1e-5 : -1e-5) * (1.2 + u(rng));  // every sixth lane apart
+    nrm[c] = vec(1.0).normalized();
+    dv[c] = vec(c % 2 ? 0.5 : 1e-3), w[c] = vec(100);
+    if (c % 3) hist[c].xi = vec(1e-6);
+    cap[c] = c % 4 ? HUGE_VAL : 1e-8;
+    arm[c] = c % 2 ? vec(3e-4) : Eigen::Vector3d::Zero();
+    b.dx[c] = nrm[c].x(), b.dy[c] = nrm[c].y(), b.dz[c] = nrm[c].z(), b.ri[c] = r[c], b.rj[c] = gap[c], b.mi[c] = mass[c];
+    b.dvx[c] = dv[c].x(), b.dvy[c] = dv[c].y(), b.dvz[c] = dv[c].z(), b.wix[c] = w[c].x(), b.wiy[c] = w[c].y(), b.wiz[c] = w[c].z();
+    b.xix[c] = hist[c].xi.x(), b.xiy[c] = hist[c].xi.y(), b.xiz[c] = hist[c].xi.z(), b.capi[c] = cap[c];
+    b.aix[c] = arm[c].x(), b.aiy[c] = arm[c].y(), b.aiz[c] = arm[c].z(), b.hasi[c] = c % 2 ? 1.0 : 0.0;
+  }
+  b.fill_law(law);
+  const int over = hertz_mindlin_wall_batch(b, n, dt, 0.02);
+  int touching = 0, sliding = 0, over_expected = 0;
+  for (int c = 0; c < n; ++c) {
+    const double delta = r[c] - gap[c], li = r[c] - 0.5 * delta;
+    const ContactKinematics k{nrm[c], delta, r[c], mass[c], dv[c] - li * w[c].cross(nrm[c])};
+    ContactHistory h = hist[c];
+    const ContactResult res = evaluate_contact(law, k, dt, h);
+    ASSERT_EQ(b.touching[c] != 0.0, res.active) << "lane " << c;
+    const Eigen::Vector3d f(b.fx[c], b.fy[c], b.fz[c]), xi(b.xix[c], b.xiy[c], b.xiz[c]);
+    const double scale = std::max(1e-12, res.force.norm());
+    EXPECT_LT((f - res.force).norm(), 1e-12 * scale) << "lane " << c;
+    EXPECT_LT((xi - h.xi).norm(), 1e-12 * std::max(1e-15, h.xi.norm())) << "lane " << c;
+    touching += res.active;
+    over_expected += res.active && delta > 0.02 * r[c];
+    const Eigen::Vector3d ft = res.force - res.force.dot(nrm[c]) * nrm[c];
+    sliding += res.active && ft.norm() > 0.999 * law.mu * res.fn_magnitude;
+    if (!res.active) continue;
+    const double lever = c % 2 ? (arm[c] - li * nrm[c]).norm() : li;
+    const Eigen::Vector3d ti = -li * nrm[c].cross(res.force) + rolling_torque(law.mu_r, res.fn_magnitude, lever, spin_direction(w[c]), cap[c]);
+    EXPECT_LT((Eigen::Vector3d(b.tix[c], b.tiy[c], b.tiz[c]) - ti).norm(), 1e-15 * scale) << "lane " << c;
+  }
+  EXPECT_EQ(over, over_expected);
+  EXPECT_GT(over, 0);
+  EXPECT_LT(over, touching);
+  EXPECT_GT(touching, 30);
+  EXPECT_LT(touching, n);
+  EXPECT_GT(sliding, 5);
+  EXPECT_LT(sliding, touching);
+}
+
 }  // namespace
