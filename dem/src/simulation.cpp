@@ -588,44 +588,79 @@ struct Simulation::Impl {
     }
   }
 
+  /// Wall contacts waiting for the wall kernel (see hertz_mindlin_wall_batch): lanes of
+  /// element i, the wall's unit normal towards it, the centre's distance to the wall, the
+  /// wall's velocity, the pair law and the spring ξ; `tag` says where ξ goes back.
+  struct WallLanes {
+    explicit WallLanes(PairBatch& batch) : pb(&batch) {}
+    PairBatch* pb;
+    int n = 0;
+    int lane_i[PairBatch::kSize];
+    long tag[PairBatch::kSize];
+  };
+
+  void add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d& normal, double gap, const Eigen::Vector3d& wall_v,
+                     const PairLaw& law, const Eigen::Vector3d& xi, long tag, bool arms) const {
+    PairBatch& pb = *w.pb;
+    const int n = w.n++;
+    const ElementKin& ki = kin[i];
+    w.lane_i[n] = i;
+    w.tag[n] = tag;
+    pb.dx[n] = normal.x(), pb.dy[n] = normal.y(), pb.dz[n] = normal.z();
+    pb.ri[n] = xr[i].r, pb.rj[n] = gap, pb.mi[n] = ki.m;
+    const Eigen::Vector3d dv = ki.v - wall_v;
+    pb.dvx[n] = dv.x(), pb.dvy[n] = dv.y(), pb.dvz[n] = dv.z();
+    pb.wix[n] = ki.w.x(), pb.wiy[n] = ki.w.y(), pb.wiz[n] = ki.w.z();
+    pb.xix[n] = xi.x(), pb.xiy[n] = xi.y(), pb.xiz[n] = xi.z();
+    pb.capi[n] = ki.roll_cap;
+    if (arms) {
+      pb.hasi[n] = elem_has_arm[i];
+      if (elem_has_arm[i]) pb.aix[n] = elem_arm[i].x(), pb.aiy[n] = elem_arm[i].y(), pb.aiz[n] = elem_arm[i].z();
+    }
+    pb.E_star[n] = law.E_star, pb.G_star[n] = law.G_star, pb.beta[n] = law.beta, pb.mu[n] = law.mu;
+    pb.root_st_over_sn[n] = law.root_st_over_sn, pb.mu_r[n] = law.mu_r;
+  }
+
+  /// Evaluates the waiting lanes, hands each lane's ξ and contact state to
+  /// done(tag, i, ξ, touching), and adds the forces and torques to the sums in lane order.
+  template <class Done>
+  void flush_wall_lanes(WallLanes& w, Sink& sink, bool arms, Done&& done) const {
+    PairBatch& pb = *w.pb;
+    if (hertz_mindlin_wall_batch(pb, w.n, dt, sink.limit, arms) > 0)
+      for (int c = 0; c < w.n; ++c)
+        if (pb.touching[c] != 0.0) sink.overlap(pb.delta[c], pb.ri[c]);
+    for (int c = 0; c < w.n; ++c) {
+      const int i = w.lane_i[c];
+      const bool touching = pb.touching[c] != 0.0;
+      done(w.tag[c], i, Eigen::Vector3d(pb.xix[c], pb.xiy[c], pb.xiz[c]), touching);
+      if (!touching) continue;
+      ++sink.contacts;
+      sink.F[i] += Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
+      sink.T[i] += Eigen::Vector3d(pb.tix[c], pb.tiy[c], pb.tiz[c]);
+    }
+    w.n = 0;
+  }
+
   /// Plane and cylinder wall contacts of the wall elements in [begin, end): Hertz–Mindlin
-  /// contacts gathered into batches for the vectorised wall kernel, JKR ones one by one
-  /// (wall_contact); the results added to the sums in the contacts' order.
+  /// contacts through the wall kernel, JKR ones one by one (wall_contact).
   void plane_contacts(int begin, int end, Sink& sink, PairBatch& pb) {
     if (planes.empty()) return;
     const bool arms = !general_bodies.empty();
     pb.uniform_law = nullptr;  // the law goes per lane (wall materials differ from the particles')
-    int n = 0;
-    int lane_i[PairBatch::kSize];
-    std::size_t lane_slot[PairBatch::kSize];
-    auto flush = [&] {
-      if (hertz_mindlin_wall_batch(pb, n, dt, sink.limit, arms) > 0)
-        for (int c = 0; c < n; ++c)
-          if (pb.touching[c] != 0.0) sink.overlap(pb.delta[c], pb.ri[c]);
-      for (int c = 0; c < n; ++c) {
-        const int i = lane_i[c];
-        const std::size_t slot = lane_slot[c];
-        plane_history[slot].xi = {pb.xix[c], pb.xiy[c], pb.xiz[c]};
-        const bool touching = pb.touching[c] != 0.0;
-        plane_active[slot] = touching;
-        if (!touching) continue;
-        ++sink.contacts;
-        sink.F[i] += Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
-        sink.T[i] += Eigen::Vector3d(pb.tix[c], pb.tiy[c], pb.tiz[c]);
-      }
-      n = 0;
+    WallLanes w(pb);
+    auto done = [&](long slot, int, const Eigen::Vector3d& xi, bool touching) {
+      plane_history[slot].xi = xi;
+      plane_active[slot] = touching;
     };
-    for (auto w = std::lower_bound(wall_elements.begin(), wall_elements.end(), begin);
-         w != wall_elements.end() && *w < end; ++w) {
-      const int i = *w;
-      const ElementPos pi = xr[i];
-      const ElementKin& ki = kin[i];
-      const Eigen::Vector3d xi(pi.x, pi.y, pi.z);
+    for (auto it = std::lower_bound(wall_elements.begin(), wall_elements.end(), begin);
+         it != wall_elements.end() && *it < end; ++it) {
+      const int i = *it;
+      const Eigen::Vector3d x(xr[i].x, xr[i].y, xr[i].z);
       for (int q = plane_cand_offset[i]; q < plane_cand_offset[i + 1]; ++q) {
         const int p = plane_cand[q];
         Eigen::Vector3d normal;
-        const double gap = planes[p].gap(xi, plane_origin[p], normal);
-        const double delta = pi.r - gap;
+        const double gap = planes[p].gap(x, plane_origin[p], normal);
+        const double delta = xr[i].r - gap;
         const std::size_t slot = i * planes.size() + p;
         if (delta <= 0.0) {  // apart: touch the history only if it is in use
           if (!plane_active[slot]) continue;
@@ -642,38 +677,36 @@ struct Simulation::Impl {
           plane_active[slot] = in || h.bonded;
           continue;
         }
-        lane_i[n] = i;
-        lane_slot[n] = slot;
-        pb.dx[n] = normal.x(), pb.dy[n] = normal.y(), pb.dz[n] = normal.z();
-        pb.ri[n] = pi.r, pb.rj[n] = gap, pb.mi[n] = ki.m;
-        const Eigen::Vector3d dv = ki.v - plane_velocity[p];
-        pb.dvx[n] = dv.x(), pb.dvy[n] = dv.y(), pb.dvz[n] = dv.z();
-        pb.wix[n] = ki.w.x(), pb.wiy[n] = ki.w.y(), pb.wiz[n] = ki.w.z();
-        const Eigen::Vector3d& hxi = plane_history[slot].xi;
-        pb.xix[n] = hxi.x(), pb.xiy[n] = hxi.y(), pb.xiz[n] = hxi.z();
-        pb.capi[n] = ki.roll_cap;
-        if (arms) {
-          pb.hasi[n] = elem_has_arm[i];
-          if (elem_has_arm[i]) pb.aix[n] = elem_arm[i].x(), pb.aiy[n] = elem_arm[i].y(), pb.aiz[n] = elem_arm[i].z();
-        }
-        pb.E_star[n] = law.E_star, pb.G_star[n] = law.G_star, pb.beta[n] = law.beta, pb.mu[n] = law.mu;
-        pb.root_st_over_sn[n] = law.root_st_over_sn, pb.mu_r[n] = law.mu_r;
-        if (++n == PairBatch::kSize) flush();
+        add_wall_lane(w, i, normal, gap, plane_velocity[p], law, plane_history[slot].xi, static_cast<long>(slot), arms);
+        if (w.n == PairBatch::kSize) flush_wall_lanes(w, sink, arms, done);
       }
     }
-    if (n > 0) flush();
+    if (w.n > 0) flush_wall_lanes(w, sink, arms, done);
   }
 
-  /// Mesh wall contacts of element i.
-  void element_mesh_contacts(int i, Sink& sink, std::vector<MeshTouch>& touches, std::vector<MeshContactMemory>& memory) {
-    const ElementPos pi = xr[i];
-    Eigen::Vector3d fi = Eigen::Vector3d::Zero(), ti = Eigen::Vector3d::Zero();
-    const Eigen::Vector3d xi(pi.x, pi.y, pi.z);
-    if (!mesh_candidates[i].empty() || !mesh_memory[i].empty()) {
-      memory.clear();
+  /// Triangle-mesh wall contacts of the wall elements in [begin, end): the touched faces,
+  /// edges and vertices (resolve_mesh_touches), Hertz–Mindlin contacts through the wall
+  /// kernel, JKR ones one by one; each element's contact memory rebuilt from the touching ones.
+  void mesh_contacts(int begin, int end, Sink& sink, PairBatch& pb, std::vector<MeshTouch>& touches,
+                     std::vector<MeshContactMemory>& old) {
+    if (meshes.empty()) return;
+    const bool arms = !general_bodies.empty();
+    pb.uniform_law = nullptr;
+    WallLanes w(pb);
+    auto done = [&](long key, int i, const Eigen::Vector3d& xi, bool touching) {
+      if (touching) mesh_memory[i].push_back({key, ContactHistory{xi, false}});
+    };
+    for (auto it = std::lower_bound(wall_elements.begin(), wall_elements.end(), begin);
+         it != wall_elements.end() && *it < end; ++it) {
+      const int i = *it;
+      if (mesh_candidates[i].empty() && mesh_memory[i].empty()) continue;
+      const ElementPos pi = xr[i];
+      const Eigen::Vector3d x(pi.x, pi.y, pi.z);
+      old.swap(mesh_memory[i]);  // this step's contacts are pushed as they are evaluated
+      mesh_memory[i].clear();
       for (std::size_t m = 0; m < meshes.size(); ++m) {
         const Wall& wall = sc.walls[meshes[m].wall];
-        const Eigen::Vector3d p = xi - mesh_disp[m];
+        const Eigen::Vector3d p = x - mesh_disp[m];
         touches.clear();
         for (int key : mesh_candidates[i]) {
           if (static_cast<std::size_t>(key >> 24) != m) continue;
@@ -687,18 +720,22 @@ struct Simulation::Impl {
         for (const auto& tch : touches) {
           const long key = (static_cast<long>(m) << 32) | tch.triangle;
           ContactHistory h;
-          for (const auto& old : mesh_memory[i])
-            if (old.key == key) h = old.history;
+          for (const auto& o : old)
+            if (o.key == key) h = o.history;
           const double delta = pi.r - tch.distance;
           if (delta <= 0.0 && !h.bonded) continue;
           const Eigen::Vector3d n = (p - tch.cp.point) / tch.distance;
-          if (wall_contact(i, n, delta, mesh_velocity[m], law, h, fi, ti, sink)) memory.push_back({key, h});
+          if (law.gamma > 0.0) {
+            if (wall_contact(i, n, delta, mesh_velocity[m], law, h, sink.F[i], sink.T[i], sink))
+              mesh_memory[i].push_back({key, h});
+            continue;
+          }
+          add_wall_lane(w, i, n, tch.distance, mesh_velocity[m], law, h.xi, key, arms);
+          if (w.n == PairBatch::kSize) flush_wall_lanes(w, sink, arms, done);
         }
       }
-      mesh_memory[i] = memory;
     }
-    sink.F[i] += fi;
-    sink.T[i] += ti;
+    if (w.n > 0) flush_wall_lanes(w, sink, arms, done);
   }
 
   // This step's wall positions and velocities, computed once per step, not per element.
@@ -859,10 +896,7 @@ struct Simulation::Impl {
       collect_pairs(begin, end, pairs);
       pair_contacts(pairs, sink, *batches[tid], uniform);
       plane_contacts(begin, end, sink, *wall_batches[tid]);
-      if (!meshes.empty())
-        for (auto w = std::lower_bound(wall_elements.begin(), wall_elements.end(), begin);
-             w != wall_elements.end() && *w < end; ++w)
-          element_mesh_contacts(*w, sink, touches, memory);
+      mesh_contacts(begin, end, sink, *wall_batches[tid], touches, memory);
       contacts_done[tid].pass.store(pass, std::memory_order_release);
       n_contacts += sink.contacts;
       worst = std::max(worst, sink.worst);
