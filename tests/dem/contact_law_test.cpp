@@ -103,6 +103,39 @@ TEST(ContactLaw, RollingTorqueOpposesSpin) {
   EXPECT_EQ(rolling_torque(0.05, 2.0, 1e-3, spin_direction(Eigen::Vector3d::Zero())), Eigen::Vector3d::Zero());
 }
 
+/// Tallies of a batch-kernel-versus-evaluate_contact() comparison over a batch's lanes.
+struct LaneTally {
+  int touching = 0, sliding = 0, over = 0;
+};
+
+/// Lane c of `b` against the scalar law's result r (h: the spring it left): the contact
+/// state, the force and ξ to 10⁻¹²; counts the lane as touching, sliding (|F_t| at the
+/// Coulomb cap) and over the overlap limit.
+void expect_lane_matches(const PairBatch& b, int c, const ContactResult& r, const ContactHistory& h,
+                         const Eigen::Vector3d& nrm, double mu, bool over_limit, LaneTally& t) {
+  ASSERT_EQ(b.touching[c] != 0.0, r.active) << "lane " << c;
+  const Eigen::Vector3d f(b.fx[c], b.fy[c], b.fz[c]), xi(b.xix[c], b.xiy[c], b.xiz[c]);
+  const double scale = std::max(1e-12, r.force.norm());
+  EXPECT_LT((f - r.force).norm(), 1e-12 * scale) << "lane " << c;
+  EXPECT_LT((xi - h.xi).norm(), 1e-12 * std::max(1e-15, h.xi.norm())) << "lane " << c;
+  t.touching += r.active;
+  t.over += r.active && over_limit;
+  const Eigen::Vector3d ft = r.force - r.force.dot(nrm) * nrm;
+  t.sliding += r.active && ft.norm() > 0.999 * mu * r.fn_magnitude;
+}
+
+/// The kernel's overlap count is the expected one, and the lanes covered every case: above
+/// and below the overlap limit, touching and apart, both sides of the Coulomb cap.
+void expect_every_kind_of_lane(const LaneTally& t, int over, int n) {
+  EXPECT_EQ(over, t.over);
+  EXPECT_GT(over, 0);
+  EXPECT_LT(over, t.touching);
+  EXPECT_GT(t.touching, 30);
+  EXPECT_LT(t.touching, n);
+  EXPECT_GT(t.sliding, 5);
+  EXPECT_LT(t.sliding, t.touching);
+}
+
 // The engine's vectorised batch kernel is the same law as evaluate_contact() and
 // rolling_torque(), lane by lane: random pairs (touching and apart, sticking and sliding,
 // with and without a spring history, sphere and clump elements, capped and free rolling
@@ -149,7 +182,8 @@ TEST(ContactLaw, BatchKernelMatchesEvaluateContact) {
   };
   fill(b);
   const int over = hertz_mindlin_batch(b, n, dt, 0.05);
-  int touching = 0, sliding = 0, capped = 0, over_expected = 0;
+  LaneTally tally;
+  int capped = 0;
   for (int c = 0; c < n; ++c) {
     const double dist = d[c].norm(), delta = ri[c] + rj[c] - dist;
     const Eigen::Vector3d nrm = d[c] / dist;
@@ -158,16 +192,10 @@ TEST(ContactLaw, BatchKernelMatchesEvaluateContact) {
                               dv[c] - (li * wi[c] + lj * wj[c]).cross(nrm)};
     ContactHistory h = hist[c];
     const ContactResult r = evaluate_contact(law, k, dt, h);
-    ASSERT_EQ(b.touching[c] != 0.0, r.active) << "pair " << c;
-    const Eigen::Vector3d f(b.fx[c], b.fy[c], b.fz[c]), xi(b.xix[c], b.xiy[c], b.xiz[c]);
-    const double scale = std::max(1e-12, r.force.norm());
-    EXPECT_LT((f - r.force).norm(), 1e-12 * scale) << "pair " << c;
-    EXPECT_LT((xi - h.xi).norm(), 1e-12 * std::max(1e-15, h.xi.norm())) << "pair " << c;
-    touching += r.active;
-    over_expected += r.active && delta > 0.05 * std::min(ri[c], rj[c]);
-    const Eigen::Vector3d ft = r.force - r.force.dot(nrm) * nrm;
-    sliding += r.active && ft.norm() > 0.999 * law.mu * r.fn_magnitude;
+    ASSERT_NO_FATAL_FAILURE(
+        expect_lane_matches(b, c, r, h, nrm, law.mu, delta > 0.05 * std::min(ri[c], rj[c]), tally));
     if (!r.active) continue;
+    const double scale = std::max(1e-12, r.force.norm());
     // Torques about the element centres: contact force at the contact point plus rolling
     // friction with the lever from the body centre (|arm − l n| for a clump element).
     const double lever_i = c % 2 ? (ai[c] - li * nrm).norm() : li, lever_j = c % 3 ? lj : (aj[c] + lj * nrm).norm();
@@ -178,14 +206,8 @@ TEST(ContactLaw, BatchKernelMatchesEvaluateContact) {
     EXPECT_LT((Eigen::Vector3d(b.tjx[c], b.tjy[c], b.tjz[c]) - tj).norm(), 1e-12 * tscale) << "pair " << c;
     capped += capi[c] < 1.0 && law.mu_r * r.fn_magnitude * lever_i > 1e-8;
   }
-  EXPECT_EQ(over, over_expected);
-  EXPECT_GT(over, 0);
-  EXPECT_LT(over, touching);
-  EXPECT_GT(touching, 30);     // both kinds of lanes were exercised ...
-  EXPECT_LT(touching, n);
-  EXPECT_GT(sliding, 5);       // ... and both sides of the Coulomb cap
-  EXPECT_LT(sliding, touching);
-  EXPECT_GT(capped, 0);        // ... and a capped rolling torque
+  expect_every_kind_of_lane(tally, over, n);
+  EXPECT_GT(capped, 0);  // and a capped rolling torque
 
   // The sphere-only variant (arms = false) equals the general one on lanes without arms.
   auto spheres = std::make_unique<PairBatch>(), general = std::make_unique<PairBatch>();
@@ -238,33 +260,20 @@ TEST(ContactLaw, WallBatchKernelMatchesEvaluateContact) {
   }
   b.fill_law(law);
   const int over = hertz_mindlin_wall_batch(b, n, dt, 0.02);
-  int touching = 0, sliding = 0, over_expected = 0;
+  LaneTally tally;
   for (int c = 0; c < n; ++c) {
     const double delta = r[c] - gap[c], li = r[c] - 0.5 * delta;
     const ContactKinematics k{nrm[c], delta, r[c], mass[c], dv[c] - li * w[c].cross(nrm[c])};
     ContactHistory h = hist[c];
     const ContactResult res = evaluate_contact(law, k, dt, h);
-    ASSERT_EQ(b.touching[c] != 0.0, res.active) << "lane " << c;
-    const Eigen::Vector3d f(b.fx[c], b.fy[c], b.fz[c]), xi(b.xix[c], b.xiy[c], b.xiz[c]);
-    const double scale = std::max(1e-12, res.force.norm());
-    EXPECT_LT((f - res.force).norm(), 1e-12 * scale) << "lane " << c;
-    EXPECT_LT((xi - h.xi).norm(), 1e-12 * std::max(1e-15, h.xi.norm())) << "lane " << c;
-    touching += res.active;
-    over_expected += res.active && delta > 0.02 * r[c];
-    const Eigen::Vector3d ft = res.force - res.force.dot(nrm[c]) * nrm[c];
-    sliding += res.active && ft.norm() > 0.999 * law.mu * res.fn_magnitude;
+    ASSERT_NO_FATAL_FAILURE(expect_lane_matches(b, c, res, h, nrm[c], law.mu, delta > 0.02 * r[c], tally));
     if (!res.active) continue;
+    const double scale = std::max(1e-12, res.force.norm());
     const double lever = c % 2 ? (arm[c] - li * nrm[c]).norm() : li;
     const Eigen::Vector3d ti = -li * nrm[c].cross(res.force) + rolling_torque(law.mu_r, res.fn_magnitude, lever, spin_direction(w[c]), cap[c]);
     EXPECT_LT((Eigen::Vector3d(b.tix[c], b.tiy[c], b.tiz[c]) - ti).norm(), 1e-15 * scale) << "lane " << c;
   }
-  EXPECT_EQ(over, over_expected);
-  EXPECT_GT(over, 0);
-  EXPECT_LT(over, touching);
-  EXPECT_GT(touching, 30);
-  EXPECT_LT(touching, n);
-  EXPECT_GT(sliding, 5);
-  EXPECT_LT(sliding, touching);
+  expect_every_kind_of_lane(tally, over, n);
 }
 
 }  // namespace

@@ -36,6 +36,16 @@ inline Wall plane_wall(const Eigen::Vector3d& point, const Eigen::Vector3d& norm
   return w;
 }
 
+/// A closed axis-aligned box holding the particles inside.
+inline Wall box_wall(const Eigen::Vector3d& min, const Eigen::Vector3d& max, int material = 1) {
+  Wall w;
+  w.kind = Wall::Kind::box;
+  w.min = min;
+  w.max = max;
+  w.material = material;
+  return w;
+}
+
 inline Particle ball(const Eigen::Vector3d& x, const Eigen::Vector3d& v = Eigen::Vector3d::Zero(), int shape = 0) {
   Particle p;
   p.shape = shape;

@@ -20,12 +20,7 @@ Scenario pour() {
   s.gravity = {0, 0, -9.81};
   s.rayleigh_fraction = 0.2;
   s.shapes.push_back(clump_shape("pair", {{Eigen::Vector3d(-0.25e-3, 0, 0), 0.4e-3}, {Eigen::Vector3d(0.25e-3, 0, 0), 0.4e-3}}));
-  Wall box;
-  box.kind = Wall::Kind::box;
-  box.min = {-4e-3, -4e-3, 0};
-  box.max = {4e-3, 4e-3, 40e-3};
-  box.material = 1;
-  s.walls.push_back(box);
+  s.walls.push_back(box_wall({-4e-3, -4e-3, 0}, {4e-3, 4e-3, 40e-3}));
   for (int shape : {0, 1}) {
     Factory f;
     f.shape = shape;
@@ -170,12 +165,8 @@ TEST(Engine, EnergySurgeIsABlowUp) {
   s.max_overlap = 1e9;   // only the energy check can see it
   s.time_step = 5e-5;    // ~1/10 of this contact's duration would be needed
   s.particles.push_back(ball({0, 0, 0}, {1, 2, -3}));
-  Wall box;  // a small closed box: every bounce with this step adds energy
-  box.kind = Wall::Kind::box;
-  box.min = Eigen::Vector3d::Constant(-1.5e-3);
-  box.max = Eigen::Vector3d::Constant(1.5e-3);
-  box.material = 1;
-  s.walls.push_back(box);
+  // a small closed box: every bounce with this step adds energy
+  s.walls.push_back(box_wall(Eigen::Vector3d::Constant(-1.5e-3), Eigen::Vector3d::Constant(1.5e-3)));
   Simulation sim(std::move(s));
   try {
     sim.run_until(0.5);
@@ -220,44 +211,58 @@ TEST(Engine, MovingPlaneIsNotMissedBetweenBuilds) {
   EXPECT_GT(sim.bodies().v[0].x(), 0.5);              // and pushed (faster than the plane: elastic push-off)
 }
 
-// The contact loop splits its elements between threads and reduces per-thread forces in a
-// fixed order: two threads give the one-thread bed up to round-off.
-TEST(Engine, TwoThreadsAgreeWithOne) {
+/// A 10 x 10 x 9 simple-cubic block compressed by 0.05 % in a 12 x 12 x 40 mm box: every
+/// neighbour in contact from the first step (~2,600 pairs plus the floor and side walls),
+/// more than one thread's minimum. `dimers`: every third body a 2-sphere clump instead.
+/// No rolling friction: its constant torque along ω̂ turns the round-off of a nearly still
+/// sphere's spin into an O(1) change of direction, which a symmetric compressed block then
+/// amplifies by ~10³ per 10 steps (a property of the model, seen as 1e-10 m after 80 steps);
+/// without it runs on different thread counts agree to round-off over 300 steps.
+Scenario compressed_block(bool dimers) {
   Interaction in;
   in.restitution = 0.3;
   in.friction = 0.5;
-  // No rolling friction here: its constant torque along ω̂ turns the round-off of a nearly
-  // still sphere's spin into an O(1) change of direction, which a symmetric compressed block
-  // then amplifies by ~10³ per 10 steps (a property of the model, seen as 1e-10 m after
-  // 80 steps); without it the two runs agree to round-off over these 300 steps.
   Scenario s = base_scenario(in, 0.5e-3);
   s.gravity = {0, 0, -9.81};
   s.rayleigh_fraction = 0.2;
-  Wall box;
-  box.kind = Wall::Kind::box;
-  box.min = {0, 0, 0};
-  box.max = {12e-3, 12e-3, 40e-3};
-  box.material = 1;
-  s.walls.push_back(box);
-  // A 10 x 10 x 9 simple-cubic block compressed by 0.05 %: every neighbour in contact from
-  // the first step (~2,600 pairs plus the floor and side walls), more than one thread's minimum.
+  if (dimers)  // (only then: its smaller spheres set a shorter time step)
+    s.shapes.push_back(clump_shape("dimer", {{Eigen::Vector3d(-0.2e-3, 0, 0), 0.3e-3}, {Eigen::Vector3d(0.2e-3, 0, 0), 0.3e-3}}));
+  s.walls.push_back(box_wall({0, 0, 0}, {12e-3, 12e-3, 40e-3}));
   const double pitch = 0.9995e-3;
   for (int k = 0; k < 900; ++k)
-    s.particles.push_back(ball({(1.0 + (k % 10)) * pitch, (1.0 + (k / 10) % 10) * pitch, (0.4995 + k / 100) * pitch}));
+    s.particles.push_back(ball({(1.0 + (k % 10)) * pitch, (1.0 + (k / 10) % 10) * pitch, (0.4995 + k / 100) * pitch},
+                               Eigen::Vector3d::Zero(), dimers && k % 3 == 1 ? 1 : 0));
+  return s;
+}
+
+/// Body positions, angular momenta and the contact count after 300 steps on n threads.
+struct BlockRun {
+  std::vector<Eigen::Vector3d> x, L;
+  std::size_t contacts;
+};
+BlockRun run_block(const Scenario& s, int n) {
   const int threads = omp_get_max_threads();
-  auto run = [&](int n) {
-    omp_set_num_threads(n);
-    Simulation sim(s);
-    for (int k = 0; k < 300; ++k) sim.step();
-    omp_set_num_threads(threads);
-    return std::make_pair(sim.bodies().x, sim.contact_count());
-  };
-  const auto one = run(1), two = run(2);
-  ASSERT_EQ(one.first.size(), two.first.size());
-  ASSERT_GT(one.second, 500u);  // still a bed in contact after the block relaxes, not a dilute gas
+  omp_set_num_threads(n);
+  Simulation sim(s);
+  for (int k = 0; k < 300; ++k) sim.step();
+  omp_set_num_threads(threads);
+  return {sim.bodies().x, sim.bodies().L, sim.contact_count()};
+}
+
+double largest_distance(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
   double worst = 0.0;
-  for (std::size_t i = 0; i < one.first.size(); ++i) worst = std::max(worst, (one.first[i] - two.first[i]).norm());
-  EXPECT_LT(worst, 1e-12) << "m, against a radius of 5e-4 m";
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
+  return worst;
+}
+
+// The contact loop splits its elements between threads and reduces per-thread forces in a
+// fixed order: two threads give the one-thread bed up to round-off.
+TEST(Engine, TwoThreadsAgreeWithOne) {
+  const Scenario s = compressed_block(/*dimers=*/false);
+  const BlockRun one = run_block(s, 1), two = run_block(s, 2);
+  ASSERT_EQ(one.x.size(), two.x.size());
+  ASSERT_GT(one.contacts, 500u);  // still a bed in contact after the block relaxes, not a dilute gas
+  EXPECT_LT(largest_distance(one.x, two.x), 1e-12) << "m, against a radius of 5e-4 m";
 }
 
 // The force sum waits for the earlier thread's contacts only where that thread writes
@@ -266,40 +271,14 @@ TEST(Engine, TwoThreadsAgreeWithOne) {
 // one thread the same bed up to round-off (an unsynchronised read of a half-summed force
 // would differ by a whole contact force).
 TEST(Engine, TwoThreadMixedBedIsDeterministic) {
-  Interaction in;
-  in.restitution = 0.3;
-  in.friction = 0.5;
-  Scenario s = base_scenario(in, 0.5e-3);
-  s.gravity = {0, 0, -9.81};
-  s.rayleigh_fraction = 0.2;
-  s.shapes.push_back(clump_shape("dimer", {{Eigen::Vector3d(-0.2e-3, 0, 0), 0.3e-3}, {Eigen::Vector3d(0.2e-3, 0, 0), 0.3e-3}}));
-  Wall box;
-  box.kind = Wall::Kind::box;
-  box.min = {0, 0, 0};
-  box.max = {12e-3, 12e-3, 40e-3};
-  box.material = 1;
-  s.walls.push_back(box);
-  const double pitch = 0.9995e-3;  // as above: neighbours in contact from the first step
-  for (int k = 0; k < 900; ++k)
-    s.particles.push_back(ball({(1.0 + (k % 10)) * pitch, (1.0 + (k / 10) % 10) * pitch, (0.4995 + k / 100) * pitch},
-                               Eigen::Vector3d::Zero(), k % 3 == 1 ? 1 : 0));
-  const int threads = omp_get_max_threads();
-  auto run = [&](int n) {
-    omp_set_num_threads(n);
-    Simulation sim(s);
-    for (int k = 0; k < 300; ++k) sim.step();
-    omp_set_num_threads(threads);
-    return std::make_pair(sim.bodies().x, sim.bodies().L);
-  };
-  const auto two_a = run(2), two_b = run(2), one = run(1);
-  ASSERT_EQ(two_a.first.size(), 900u);
-  for (std::size_t i = 0; i < two_a.first.size(); ++i) {
-    ASSERT_EQ(two_a.first[i], two_b.first[i]) << "body " << i;
-    ASSERT_EQ(two_a.second[i], two_b.second[i]) << "body " << i;
+  const Scenario s = compressed_block(/*dimers=*/true);
+  const BlockRun two_a = run_block(s, 2), two_b = run_block(s, 2), one = run_block(s, 1);
+  ASSERT_EQ(two_a.x.size(), 900u);
+  for (std::size_t i = 0; i < two_a.x.size(); ++i) {
+    ASSERT_EQ(two_a.x[i], two_b.x[i]) << "body " << i;
+    ASSERT_EQ(two_a.L[i], two_b.L[i]) << "body " << i;
   }
-  double worst = 0.0;
-  for (std::size_t i = 0; i < one.first.size(); ++i) worst = std::max(worst, (one.first[i] - two_a.first[i]).norm());
-  EXPECT_LT(worst, 1e-12) << "m, against a radius of 5e-4 m";
+  EXPECT_LT(largest_distance(one.x, two_a.x), 1e-12) << "m, against a radius of 5e-4 m";
 }
 
 }  // namespace
