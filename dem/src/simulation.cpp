@@ -112,7 +112,7 @@ struct Simulation::Impl {
   std::vector<std::vector<Eigen::Vector3d>> tf, tt;  // per-thread force/torque buffers
   std::vector<std::vector<PairRef>> pair_refs;       // per-thread pairs in contact this step
   std::vector<std::unique_ptr<PairBatch>> batches;   // per-thread SoA batch for the pair kernel
-  std::vector<std::unique_ptr<PairBatch>> wall_batches;  // and for the plane-wall kernel
+  std::vector<std::unique_ptr<PairBatch>> wall_batches;  // and for the wall kernel
   std::size_t contacts = 0;
   /// Thread t's mark: the force pass whose contacts it has finished writing to tf[t], tt[t].
   struct alignas(64) DoneMark {
@@ -590,17 +590,20 @@ struct Simulation::Impl {
 
   /// Wall contacts waiting for the wall kernel (see hertz_mindlin_wall_batch): lanes of
   /// element i, the wall's unit normal towards it, the centre's distance to the wall, the
-  /// wall's velocity, the pair law and the spring ξ; `tag` says where ξ goes back.
+  /// wall's velocity, the pair law and the spring ξ; `tag` says where ξ goes back. The law
+  /// goes per lane (wall materials differ from the particles'); `arms`: some lanes may be
+  /// clump elements.
   struct WallLanes {
-    explicit WallLanes(PairBatch& batch) : pb(&batch) {}
+    WallLanes(PairBatch& batch, bool has_arms) : pb(&batch), arms(has_arms) { batch.uniform_law = nullptr; }
     PairBatch* pb;
+    bool arms;
     int n = 0;
     int lane_i[PairBatch::kSize];
     long tag[PairBatch::kSize];
   };
 
   void add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d& normal, double gap, const Eigen::Vector3d& wall_v,
-                     const PairLaw& law, const Eigen::Vector3d& xi, long tag, bool arms) const {
+                     const PairLaw& law, const Eigen::Vector3d& xi, long tag) const {
     PairBatch& pb = *w.pb;
     const int n = w.n++;
     const ElementKin& ki = kin[i];
@@ -613,7 +616,7 @@ struct Simulation::Impl {
     pb.wix[n] = ki.w.x(), pb.wiy[n] = ki.w.y(), pb.wiz[n] = ki.w.z();
     pb.xix[n] = xi.x(), pb.xiy[n] = xi.y(), pb.xiz[n] = xi.z();
     pb.capi[n] = ki.roll_cap;
-    if (arms) {
+    if (w.arms) {
       pb.hasi[n] = elem_has_arm[i];
       if (elem_has_arm[i]) pb.aix[n] = elem_arm[i].x(), pb.aiy[n] = elem_arm[i].y(), pb.aiz[n] = elem_arm[i].z();
     }
@@ -624,9 +627,9 @@ struct Simulation::Impl {
   /// Evaluates the waiting lanes, hands each lane's ξ and contact state to
   /// done(tag, i, ξ, touching), and adds the forces and torques to the sums in lane order.
   template <class Done>
-  void flush_wall_lanes(WallLanes& w, Sink& sink, bool arms, Done&& done) const {
+  void flush_wall_lanes(WallLanes& w, Sink& sink, Done&& done) const {
     PairBatch& pb = *w.pb;
-    if (hertz_mindlin_wall_batch(pb, w.n, dt, sink.limit, arms) > 0)
+    if (hertz_mindlin_wall_batch(pb, w.n, dt, sink.limit, w.arms) > 0)
       for (int c = 0; c < w.n; ++c)
         if (pb.touching[c] != 0.0) sink.overlap(pb.delta[c], pb.ri[c]);
     for (int c = 0; c < w.n; ++c) {
@@ -645,9 +648,7 @@ struct Simulation::Impl {
   /// contacts through the wall kernel, JKR ones one by one (wall_contact).
   void plane_contacts(int begin, int end, Sink& sink, PairBatch& pb) {
     if (planes.empty()) return;
-    const bool arms = !general_bodies.empty();
-    pb.uniform_law = nullptr;  // the law goes per lane (wall materials differ from the particles')
-    WallLanes w(pb);
+    WallLanes w(pb, !general_bodies.empty());
     auto done = [&](long slot, int, const Eigen::Vector3d& xi, bool touching) {
       plane_history[slot].xi = xi;
       plane_active[slot] = touching;
@@ -677,11 +678,11 @@ struct Simulation::Impl {
           plane_active[slot] = in || h.bonded;
           continue;
         }
-        add_wall_lane(w, i, normal, gap, plane_velocity[p], law, plane_history[slot].xi, static_cast<long>(slot), arms);
-        if (w.n == PairBatch::kSize) flush_wall_lanes(w, sink, arms, done);
+        add_wall_lane(w, i, normal, gap, plane_velocity[p], law, plane_history[slot].xi, static_cast<long>(slot));
+        if (w.n == PairBatch::kSize) flush_wall_lanes(w, sink, done);
       }
     }
-    if (w.n > 0) flush_wall_lanes(w, sink, arms, done);
+    if (w.n > 0) flush_wall_lanes(w, sink, done);
   }
 
   /// Triangle-mesh wall contacts of the wall elements in [begin, end): the touched faces,
@@ -690,9 +691,7 @@ struct Simulation::Impl {
   void mesh_contacts(int begin, int end, Sink& sink, PairBatch& pb, std::vector<MeshTouch>& touches,
                      std::vector<MeshContactMemory>& old) {
     if (meshes.empty()) return;
-    const bool arms = !general_bodies.empty();
-    pb.uniform_law = nullptr;
-    WallLanes w(pb);
+    WallLanes w(pb, !general_bodies.empty());
     auto done = [&](long key, int i, const Eigen::Vector3d& xi, bool touching) {
       if (touching) mesh_memory[i].push_back({key, ContactHistory{xi, false}});
     };
@@ -730,12 +729,12 @@ struct Simulation::Impl {
               mesh_memory[i].push_back({key, h});
             continue;
           }
-          add_wall_lane(w, i, n, tch.distance, mesh_velocity[m], law, h.xi, key, arms);
-          if (w.n == PairBatch::kSize) flush_wall_lanes(w, sink, arms, done);
+          add_wall_lane(w, i, n, tch.distance, mesh_velocity[m], law, h.xi, key);
+          if (w.n == PairBatch::kSize) flush_wall_lanes(w, sink, done);
         }
       }
     }
-    if (w.n > 0) flush_wall_lanes(w, sink, arms, done);
+    if (w.n > 0) flush_wall_lanes(w, sink, done);
   }
 
   // This step's wall positions and velocities, computed once per step, not per element.
@@ -747,7 +746,8 @@ struct Simulation::Impl {
   /// Shares of equal work, in units of a listed pair that is apart (the distance test, a
   /// few ns): kContactWork per pair in contact at the build (gather, kernel, scatter),
   /// kSphereWork per plain sphere and kClumpWork per clump element (integration and
-  /// records; measured on this engine), kWallWork per wall candidate (a scalar wall contact),
+  /// records; measured on this engine), kWallWork per wall candidate (measured when wall
+  /// contacts were scalar; now the candidate test and a kernel lane),
   /// so that neither the compressed floor layer of a bed nor a share with more bodies leaves
   /// the other thread waiting. Counts, not timings: the same state and thread count give
   /// the same shares and sums, bit for bit.
