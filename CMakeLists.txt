@@ -35,6 +35,7 @@ find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 add_subdirectory(core)
 add_subdirectory(shapegen)
 add_subdirectory(dem)
+add_subdirectory(lab)
 add_subdirectory(imaging)
 add_subdirectory(app)
 

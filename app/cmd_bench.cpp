@@ -21,7 +21,7 @@
 #include <fstream>
 #include <random>
 
-#include "pb/dem/lab/lab_tests.hpp"
+#include "pb/lab/lab_tests.hpp"
 #include "pb/dem/simulation.hpp"
 #include "pb/imaging/image_analysis.hpp"
 #include "pb/imaging/render.hpp"
@@ -226,10 +226,11 @@ int bench_render(long spheres, int width, int height, int analyse_side, const st
 int bench_heap(const std::string& config, const std::string& out, const std::string& json_out) {
   if (!std::filesystem::exists(config))
     throw Error(fmt::format("bench heap: {}: no such config (run from the repository root or give --config)", config));
-  dem::lab::LabOptions o;
-  o.out_dir = out;
+  lab::RunControl rc;
+  rc.out_dir = out;
+  rc.progress = lab::progress_printer();
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r = dem::lab::run_lab_test("heap", config, o);
+  const auto r = lab::run_lab(lab::load_lab_config(config, "heap"), {}, rc);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fmt::print("heap {}: {} particles, {} spheres, {:.3f} s of process in {:.0f} s wall ({:.2f} h) on {} threads, "
              "{:.3g} sphere-steps/s; angle of repose {:.1f}° (fit {:.1f}°), bulk density {:.0f} kg/m³\n",

@@ -1,7 +1,6 @@
 // powderbench heap|pack|drop|discharge|vibrate CONFIG — the virtual lab tests; and
 // powderbench geometry — the heap box and funnel as STL.
 #include <fmt/format.h>
-#include <omp.h>
 
 #include "cli_values.hpp"
 #include "commands.hpp"
@@ -9,8 +8,8 @@
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
 #include "pb/core/mesh_file.hpp"
-#include "pb/dem/lab/lab_geometry.hpp"
-#include "pb/dem/lab/lab_tests.hpp"
+#include "pb/lab/lab_geometry.hpp"
+#include "pb/lab/lab_tests.hpp"
 
 namespace pb::app {
 namespace {
@@ -27,15 +26,41 @@ const char* describe(const std::string& kind) {
 
 }  // namespace
 
+namespace {
+
+/// `PATH=VALUE` of --set: a number where it parses, else text (a clump file).
+lab::ParameterSet parse_sets(const std::vector<std::string>& sets) {
+  lab::ParameterSet p;
+  for (const auto& s : sets) {
+    const auto sw = lab::parse_sweep(s);
+    if (sw.values.size() != 1) throw Error(fmt::format("--set: '{}': give one value (use --sweep for several)", s));
+    p.set(sw.path, sw.values.front());
+  }
+  return p;
+}
+
+void print_sweep(const nlohmann::json& sw) {
+  for (const auto& row : sw["runs"]) {
+    const auto& res = row["result"].contains("mean") ? row["result"]["mean"] : row["result"];
+    std::string line = "  " + row["parameters"].dump();
+    for (const char* key : {"angle_of_repose_deg", "angle_of_repose_fit_deg", "bulk_density", "solid_fraction_core",
+                            "restitution", "discharge_time"})
+      if (res.contains(key) && res[key].is_number()) line += fmt::format("  {} {:.4g}", key, res[key].get<double>());
+    log::info("{}", line);
+  }
+}
+
+}  // namespace
+
 void add_lab_commands(CLI::App& app, Action& action) {
-  for (const auto& kind : dem::lab::lab_test_names()) {
+  for (const auto& kind : lab::lab_test_names()) {
     struct Args {
       std::string config, out;
       int replicates = 1, threads = 0;
       long seed_offset = 0;
       bool no_progress = false, resume = false;
       double checkpoint_every = 0.05;
-      std::string sweep;
+      std::vector<std::string> sweeps, sets;
     };
     auto a = std::make_shared<Args>();
     auto* cmd = app.add_subcommand(kind, std::string(describe(kind)) + ". Writes " + kind +
@@ -46,7 +71,7 @@ void add_lab_commands(CLI::App& app, Action& action) {
     cmd->add_option("--replicates", a->replicates, "Run K seeds (seed, seed+1, …): mean ± std of every number")
         ->check(CLI::Range(1, 1000))
         ->capture_default_str();
-    cmd->add_option("--seed-offset", a->seed_offset, "Added to the config's seed")->capture_default_str();
+    cmd->add_option("--seed-offset", a->seed_offset, "Added to the config's seed")->check(CLI::NonNegativeNumber)->capture_default_str();
     cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(0, 1024));
     cmd->add_flag("--no-progress", a->no_progress, "No progress line");
     if (kind == "heap" || kind == "pack") {
@@ -56,35 +81,36 @@ void add_lab_commands(CLI::App& app, Action& action) {
           ->check(CLI::NonNegativeNumber)
           ->capture_default_str();
     }
-    cmd->add_option("--sweep", a->sweep,
-                    "Sensitivity sweep, one run per value: rolling_friction=0.01,0.05,0.1 (every pair), "
-                    "scale=1,1.26,1.587,2, or shape:NAME=a.json,b.json (clump files; sweep.json#N takes the N-sphere row of a `shape --sweep` output)");
+    const std::string paths = "interactions[A,B].friction|restitution|rolling_friction|surface_energy (A or B may be *; "
+                              "interactions[*]: every pair), materials.M.density|shear_modulus|poisson, "
+                              "shapes.S.scale|clump (a clump file; sweep.json#N: the N-sphere row of a `shape --sweep` output), "
+                              "seed, or " + kind + ".KEY.SUB (this test's section, e.g. heap.funnel.outlet_diameter)";
+    cmd->add_option("--set", a->sets, "Override PATH=VALUE before the run (repeatable); PATH: " + paths);
+    cmd->add_option("--sweep", a->sweeps,
+                    "Sweep PATH=v1,v2,… (repeatable: several form a grid), one run (with its replicates) per point in "
+                    "<out>/sweep_K, summary in <out>/" + kind + "_sweep.json and .csv; PATH as for --set");
     cmd->callback([&action, a, kind] {
       action = [a, kind] {
-        if (a->threads > 0) omp_set_num_threads(a->threads);
-        dem::lab::LabOptions o;
-        o.out_dir = a->out.empty() ? std::filesystem::path(a->config).stem().string() + "_" + kind : a->out;
-        o.progress = !a->no_progress;
-        o.replicates = a->replicates;
-        o.seed_offset = a->seed_offset;
-        o.resume = a->resume;
-        o.checkpoint_every = a->checkpoint_every;
-        if (o.resume && (a->replicates > 1 || !a->sweep.empty())) throw Error(kind + ": --resume resumes one run (no --replicates/--sweep)");
-        if (!a->sweep.empty()) {
-          const auto sw = dem::lab::run_lab_sweep(kind, a->config, o, a->sweep);
-          for (const auto& row : sw["runs"]) {
-            const auto& res = row["result"].contains("mean") ? row["result"]["mean"] : row["result"];
-            std::string line = fmt::format("  {} = {:<12}", sw["sweep"].get<std::string>(), row["value"].get<std::string>());
-            for (const char* key : {"angle_of_repose_deg", "angle_of_repose_fit_deg", "bulk_density", "solid_fraction_core",
-                                    "restitution", "discharge_time"})
-              if (res.contains(key) && res[key].is_number()) line += fmt::format("  {} {:.4g}", key, res[key].get<double>());
-            log::info("{}", line);
-          }
+        lab::RunControl rc;
+        rc.out_dir = a->out.empty() ? std::filesystem::path(a->config).stem().string() + "_" + kind : a->out;
+        if (!a->no_progress) rc.progress = lab::progress_printer();
+        rc.threads = a->threads;
+        rc.resume = a->resume;
+        rc.checkpoint_every = a->checkpoint_every;
+        if (rc.resume && (a->replicates > 1 || !a->sweeps.empty())) throw Error(kind + ": --resume resumes one run (no --replicates/--sweep)");
+        const lab::LabConfig config = lab::load_lab_config(a->config, kind);
+        lab::ParameterSet params = parse_sets(a->sets);
+        if (a->seed_offset != 0) params.set("seed", static_cast<double>(config.scenario.seed + a->seed_offset));
+        if (!a->sweeps.empty()) {
+          std::vector<lab::Sweep> sweeps;
+          for (const auto& s : a->sweeps) sweeps.push_back(lab::parse_sweep(s));
+          print_sweep(lab::run_lab_sweep(config, sweeps, params, a->replicates, rc));
           return 0;
         }
-        const auto r = dem::lab::run_lab_test(kind, a->config, o);
+        lab::check_parameters(config, params);
+        const auto r = lab::run_lab_replicates(config, params, a->replicates, rc);
         if (a->replicates > 1) {
-          log::info("{}: {} replicates; summary in {}", kind, a->replicates, (o.out_dir / (kind + "_replicates.json")).string());
+          log::info("{}: {} replicates; summary in {}", kind, a->replicates, (*rc.out_dir / (kind + "_replicates.json")).string());
           for (const char* key : {"angle_of_repose_deg", "bulk_density", "bulk_density_core", "restitution",
                                   "discharge_time", "mass_flow_rate"})
             if (r["mean"].contains(key))
@@ -123,12 +149,12 @@ void add_lab_commands(CLI::App& app, Action& action) {
   };
   mh->callback([&action, m, emit] {
     action = [m, emit] {
-      return emit(dem::lab::measure_heap_file(m->spheres, m->width_mm * 1e-3, m->column_mm * 1e-3, m->z_max_mm * 1e-3));
+      return emit(lab::measure_heap_file(m->spheres, m->width_mm * 1e-3, m->column_mm * 1e-3, m->z_max_mm * 1e-3));
     };
   });
   mp->callback([&action, m, emit] {
     action = [m, emit] {
-      return emit(dem::lab::measure_pack_file(m->spheres, m->radius_mm * 1e-3, m->x0_mm * 1e-3, m->y0_mm * 1e-3,
+      return emit(lab::measure_pack_file(m->spheres, m->radius_mm * 1e-3, m->x0_mm * 1e-3, m->y0_mm * 1e-3,
                                               m->margin_mm * 1e-3));
     };
   });
@@ -154,8 +180,8 @@ void add_lab_commands(CLI::App& app, Action& action) {
       for (double v : {g->width_mm, g->depth_mm, g->height_mm, g->outlet_mm, g->top_mm, g->half_angle, g->outlet_height_mm})
         require(v > 0 && std::isfinite(v), "geometry: every size must be positive");
       require(g->outlet_mm < g->top_mm, "geometry: --outlet-mm must be smaller than --top-mm");
-      dem::lab::BoxSpec b{g->width_mm * 1e-3, g->depth_mm * 1e-3, g->height_mm * 1e-3};
-      dem::lab::FunnelSpec f;
+      lab::BoxSpec b{g->width_mm * 1e-3, g->depth_mm * 1e-3, g->height_mm * 1e-3};
+      lab::FunnelSpec f;
       f.top_diameter = g->top_mm * 1e-3;
       f.outlet_diameter = g->outlet_mm * 1e-3;
       f.half_angle_deg = g->half_angle;
@@ -163,8 +189,8 @@ void add_lab_commands(CLI::App& app, Action& action) {
       f.outlet_height = g->outlet_height_mm * 1e-3;
       f.axis = {0.5 * b.width, 0.5 * b.depth};
       std::filesystem::create_directories(g->out);
-      write_stl_binary(std::filesystem::path(g->out) / "heap_box.stl", dem::lab::open_box_mesh(b), 1e-3);
-      write_stl_binary(std::filesystem::path(g->out) / "funnel.stl", dem::lab::funnel_mesh(f), 1e-3);
+      write_stl_binary(std::filesystem::path(g->out) / "heap_box.stl", lab::open_box_mesh(b), 1e-3);
+      write_stl_binary(std::filesystem::path(g->out) / "funnel.stl", lab::funnel_mesh(f), 1e-3);
       log::info("geometry: heap_box.stl and funnel.stl (mm) in {}; funnel cone height {:.1f} mm, top at {:.1f} mm", g->out,
                 f.cone_height() * 1e3, f.top_z() * 1e3);
       return 0;

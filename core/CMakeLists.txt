@@ -1,4 +1,4 @@
-# assimp is confined to mesh_file.cpp.
+# assimp is confined to mesh_file.cpp, yaml-cpp to config_file.cpp.
 add_library(pb_core STATIC
   src/error.cpp
   src/atomic_file.cpp
@@ -9,10 +9,13 @@ add_library(pb_core STATIC
   src/mass_properties.cpp
   src/csv.cpp
   src/parse_numbers.cpp
-  src/json_file.cpp)
+  src/json_file.cpp
+  src/config_node.cpp
+  src/config_file.cpp
+  src/state_tables.cpp)
 target_include_directories(pb_core PUBLIC include)
 target_link_libraries(pb_core PUBLIC fmt::fmt Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE pb_warnings assimp::assimp OpenMP::OpenMP_CXX)
+  PRIVATE pb_warnings assimp::assimp yaml-cpp OpenMP::OpenMP_CXX)
 
 # The one VTK translation unit, in its own library so only its users link VTK.
 add_library(pb_vtkio STATIC src/point_cloud_vtp.cpp)

@@ -24,7 +24,7 @@ add_executable(pb_dem_tests
   dem/cli_run_test.cpp
   dem/lab_measure_test.cpp
   dem/lab_cli_test.cpp)
-target_include_directories(pb_dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/dem/src)  # pair_batch.hpp
+target_include_directories(pb_dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/dem/src ${PROJECT_SOURCE_DIR}/lab/src)  # pair_batch.hpp
 target_link_libraries(pb_dem_tests PRIVATE pb_lab pb_dem pb_core GTest::gtest_main pb_warnings nlohmann_json::nlohmann_json
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 add_dependencies(pb_dem_tests powderbench)
@@ -40,3 +40,13 @@ target_link_libraries(pb_imaging_tests PRIVATE pb_imaging pb_core GTest::gtest_m
 add_dependencies(pb_imaging_tests powderbench)
 target_compile_definitions(pb_imaging_tests PRIVATE PB_CLI="$<TARGET_FILE:powderbench>")
 gtest_discover_tests(pb_imaging_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+add_executable(pb_lab_tests
+  lab/lab_api_test.cpp
+  lab/parameter_set_test.cpp
+  lab/config_node_test.cpp)
+target_include_directories(pb_lab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pb_lab_tests PRIVATE pb_lab pb_dem pb_core GTest::gtest_main pb_warnings nlohmann_json::nlohmann_json)
+add_dependencies(pb_lab_tests powderbench)
+target_compile_definitions(pb_lab_tests PRIVATE PB_CLI="$<TARGET_FILE:powderbench>" PB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(pb_lab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

@@ -2,6 +2,7 @@
 
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/point_cloud_vtp.hpp"
+#include "pb/core/state_tables.hpp"
 #include "pb/dem/run.hpp"
 
 namespace pb::dem {
@@ -10,7 +11,7 @@ void write_particles_csv(const std::filesystem::path& path, const Simulation& si
   const auto& b = sim.bodies();
   const auto& sc = sim.scenario();
   write_file_atomic(path, [&](std::ostream& os) {
-    os << "id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass\n";
+    os << state::kParticlesHeader << "\n";
     for (std::size_t i = 0; i < b.size(); ++i) {
       const auto& q = b.q[i];
       os << fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}\n",
@@ -26,7 +27,7 @@ void write_spheres_csv(const std::filesystem::path& path, const Simulation& sim)
   const auto& e = sim.elements();
   const auto& sc = sim.scenario();
   write_file_atomic(path, [&](std::ostream& os) {
-    os << "particle,material,x,y,z,r\n";
+    os << state::kSpheresHeader << "\n";
     for (std::size_t k = 0; k < e.size(); ++k) {
       const int i = e.body[k];
       os << fmt::format("{},{},{:.9g},{:.9g},{:.9g},{:.9g}\n", b.id[i], sc.materials.material(b.material[i]).name,

@@ -3,7 +3,7 @@
 // engine gathers up to kSize listed pairs, this evaluates them in one vectorised loop
 // (the same per-contact law as evaluate_contact(), lane by lane, and the rolling torque of
 // rolling_torque()), the engine adds the results to its force and torque sums.
-#include "pb/dem/materials.hpp"
+#include "pb/dem/contact_law.hpp"
 
 namespace pb::dem {
 

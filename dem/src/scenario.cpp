@@ -126,4 +126,10 @@ void Scenario::check() const {
   if (!(max_overlap > 0)) fail("max_overlap must be > 0");
 }
 
+int Scenario::shape_index(const std::string& name) const {
+  for (std::size_t i = 0; i < shapes.size(); ++i)
+    if (shapes[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
 }  // namespace pb::dem

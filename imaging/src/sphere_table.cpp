@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "pb/core/csv.hpp"
+#include "pb/core/state_tables.hpp"
 #include "pb/core/error.hpp"
 
 namespace pb::imaging {
@@ -35,22 +36,14 @@ int SphereTable::material_index(const std::string& name) const {
 }
 
 SphereTable read_sphere_table(const std::filesystem::path& path) {
-  const CsvTable csv = CsvTable::read(path);
-  const int cp = csv.column("particle"), cm = csv.column("material"), cx = csv.column("x"), cy = csv.column("y"),
-            cz = csv.column("z"), cr = csv.column("r");
   SphereTable t;
-  t.spheres.reserve(csv.rows());
-  for (std::size_t i = 0; i < csv.rows(); ++i) {
-    ElementSphere s;
-    s.particle = std::lround(csv.number(i, cp));
-    s.material = intern(t.materials, csv.text(i, cm));
-    s.centre = {csv.number(i, cx), csv.number(i, cy), csv.number(i, cz)};
-    s.radius = csv.number(i, cr);
-    if (!(s.radius > 0))
-      throw Error(fmt::format("{}: row {}: radius {} is not positive", path.string(), i + 2, s.radius));
-    t.spheres.push_back(s);
+  const auto rows = state::read_spheres_table(path);
+  t.spheres.reserve(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].particle < 0 || rows[i].material.empty())
+      throw Error(fmt::format("{}: row {}: a sphere table needs the columns {}", path.string(), i + 2, state::kSpheresHeader));
+    t.spheres.push_back({rows[i].particle, intern(t.materials, rows[i].material), rows[i].x, rows[i].r});
   }
-  if (t.spheres.empty()) throw Error(fmt::format("{}: the table has no spheres", path.string()));
   return t;
 }
 

@@ -10,6 +10,7 @@
 #include "pb/core/csv.hpp"
 #include "pb/core/error.hpp"
 #include "pb/dem/scenario.hpp"
+#include "pb/dem/scenario_reader.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pb::dem {
@@ -227,8 +228,7 @@ TEST(StudyData, TablesLoadWithEveryPairDefined) {
   for (const auto& c : cases) {
     const auto cfg = dir / "cfg.yaml";
     test::write_text(cfg, std::string("include: ") + PB_SOURCE_DIR + "/data/study/" + c.file + "\nheap: {}\n");
-    std::string json;
-    const Scenario s = load_scenario(cfg, "heap", &json);
+    const Scenario s = read_scenario(load_scenario_node(cfg), "heap");
     const int a = s.materials.index(c.a, "test"), b = s.materials.index(c.b, "test");
     for (std::size_t i = 0; i < s.materials.size(); ++i)
       for (std::size_t j = 0; j < s.materials.size(); ++j) {

@@ -5,11 +5,11 @@
 #include <numbers>
 #include <random>
 
-#include "pb/dem/lab/heap_profile.hpp"
-#include "pb/dem/lab/lab_tests.hpp"
-#include "pb/dem/lab/packing.hpp"
+#include "pb/lab/heap_profile.hpp"
+#include "pb/lab/lab_tests.hpp"
+#include "pb/lab/packing.hpp"
 
-namespace pb::dem::lab {
+namespace pb::lab {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -142,4 +142,4 @@ TEST(Replicates, MeanAndStdOfEveryNumber) {
 }
 
 }  // namespace
-}  // namespace pb::dem::lab
+}  // namespace pb::lab

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "pb/dem/materials.hpp"
+#include "pb/dem/material.hpp"
 
 namespace pb::dem {
 
@@ -19,6 +19,31 @@ inline double damping_beta(double e) {
   if (e >= 1.0) return 0.0;
   const double l = std::log(e);
   return l / std::sqrt(l * l + std::numbers::pi * std::numbers::pi);
+}
+
+/// Constants of one material pair, computed once (thesis eq. 3.11, 3.19; EDEM HM no-slip).
+struct PairLaw {
+  double E_star = 0.0;  ///< 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂
+  double G_star = 0.0;  ///< 1/G* = 2(2−ν₁)(1+ν₁)/E₁ + 2(2−ν₂)(1+ν₂)/E₂
+  double beta = 0.0;    ///< ln e / √(ln²e + π²)  (−1 for e = 0, 0 for e = 1)
+  double mu = 0.0;
+  double mu_r = 0.0;
+  double gamma = 0.0;
+  double root_st_over_sn = 0.0;  ///< √(S_t/S_n) = √(4G*/E*), for the tangential damper
+};
+
+/// The pair law from two materials and their interaction (thesis eq. 3.11, 3.19).
+inline PairLaw make_pair_law(const Material& a, const Material& b, const Interaction& in) {
+  PairLaw p;
+  const double Ea = a.youngs_modulus(), Eb = b.youngs_modulus();
+  p.E_star = 1.0 / ((1 - a.poisson * a.poisson) / Ea + (1 - b.poisson * b.poisson) / Eb);
+  p.G_star = 1.0 / (2 * (2 - a.poisson) * (1 + a.poisson) / Ea + 2 * (2 - b.poisson) * (1 + b.poisson) / Eb);
+  p.beta = damping_beta(in.restitution);
+  p.mu = in.friction;
+  p.mu_r = in.rolling_friction;
+  p.gamma = in.surface_energy;
+  p.root_st_over_sn = std::sqrt(4.0 * p.G_star / p.E_star);
+  return p;
 }
 
 /// Hertz elastic normal force, thesis eq. 3.14: F = 4/3 E* √R* δ^{3/2}.

@@ -96,6 +96,8 @@ struct Scenario {
   double max_overlap = 0.3;       ///< blow-up check: overlap / radius
   /// Checks cross-references and values; throws pb::Error naming the key.
   void check() const;
+  /// Index of the shape named `name`, or −1.
+  int shape_index(const std::string& name) const;
 };
 
 /// Rayleigh time step T_R = πR√(ρ/G)/(0.1631ν + 0.8766), thesis eq. 3.3.
@@ -104,19 +106,14 @@ double rayleigh_time(double radius, const Material& m);
 /// element sphere and its material).
 double resolve_time_step(const Scenario& s);
 
-/// Reads a YAML (or JSON) scenario; relative file paths are resolved from its folder.
-/// Unknown keys, wrong types, missing materials/pairs: pb::Error naming the key and file.
-/// The spheres of a clump file (shapegen JSON, or any JSON/YAML with `spheres: [[x,y,z,r],…]`).
+/// The spheres of a clump file (shapegen JSON, or any JSON/YAML with `spheres: [[x,y,z,r],…]`;
+/// "sweep.json#N": the N-sphere row of a `shape --sweep` output).
 std::vector<Sphere> load_clump_file(const std::filesystem::path& path);
 
-/// A file may start from another with `include: other.yaml` (materials, shapes and
-/// interactions are merged; see docs/dem.md).
+/// Reads a YAML (or JSON) scenario; relative file paths are resolved from its folder, and a
+/// file may start from another with `include: other.yaml` (docs/dem.md). Unknown keys, wrong
+/// types, missing materials/pairs: pb::Error naming the key and file. The pieces (a lab
+/// section, factories) are in scenario_reader.hpp.
 Scenario load_scenario(const std::filesystem::path& path);
-
-/// For lab tests: as above, and the top-level mapping `section` (e.g. "heap") is allowed
-/// and returned as JSON text in *section_json ("{}" if absent); `duration` and
-/// `time_step` become optional (default: 1e9 s, the lab test stops itself, and 20 % of the
-/// Rayleigh time).
-Scenario load_scenario(const std::filesystem::path& path, const std::string& section, std::string* section_json);
 
 }  // namespace pb::dem

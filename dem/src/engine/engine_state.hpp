@@ -1,0 +1,326 @@
+#pragma once
+// The engine's state, grouped by concept, and the declarations of its parts. Each part is a
+// file of its own: set-up, bodies and the step (simulation.cpp), pair contacts
+// (pair_contacts.cpp), wall contacts (wall_contacts.cpp), the force pass (force_pass.cpp),
+// the thread shares (thread_shares.cpp), integration (integration.cpp), factories
+// (factories.cpp) and checkpoints (checkpoint.cpp). Tiny per-body helpers the hot loops
+// call are defined here, so that every part inlines them.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <thread>
+#include <vector>
+
+#include "element_records.hpp"
+#include "mesh_wall.hpp"
+#include "neighbour_list.hpp"
+#include "pair_batch.hpp"
+#include "pb/dem/contact_law.hpp"
+#include "pb/dem/simulation.hpp"
+#include "sphere_integrator.hpp"
+
+namespace pb::dem {
+
+/// Analytic wall: a plane (radius 0; normal towards the particles) or the inside of an
+/// infinite cylinder (point on the axis, normal = axis direction, radius > 0).
+struct PlaneWall {
+  int wall;
+  int material;
+  Eigen::Vector3d point, normal;
+  double radius = 0.0;
+  /// Distance of x from the wall surface (positive on the particles' side) with the wall's
+  /// point at `origin`; `n` gets the unit normal there (towards the particles).
+  double gap(const Eigen::Vector3d& x, const Eigen::Vector3d& origin, Eigen::Vector3d& n) const {
+    const Eigen::Vector3d rel = x - origin;
+    const double along = rel.dot(normal);
+    n = normal;
+    if (radius <= 0.0) return along;
+    const Eigen::Vector3d radial = rel - along * normal;  // inside a cylinder: to the mantle, inwards
+    const double rho = radial.norm();
+    n = rho > 0.0 ? Eigen::Vector3d(-radial / rho) : Eigen::Vector3d::UnitX();
+    return radius - rho;
+  }
+};
+
+struct MeshWall {
+  int wall;
+  TriangleGrid grid;
+};
+
+struct MeshContactMemory {
+  long key;  ///< (mesh wall index << 32) | triangle
+  ContactHistory history;
+};
+
+/// A listed pair: element i and its index k in the neighbour list.
+struct PairRef {
+  int i, k;
+};
+
+/// Below this many elements/bodies a loop runs on one thread (fork/join costs more).
+constexpr std::size_t kParallelMin = 512;
+
+struct FactoryState {
+  long inserted = 0;
+  double mass = 0.0;
+  long next_attempt_step = 0;
+};
+
+
+struct Simulation::Impl {
+  // ---- scenario and clock ------------------------------------------------------------
+  Scenario sc;
+  double dt = 0.0, t = 0.0;
+  long step_index = 0;
+  RunStats stats;
+
+  // ---- bodies and elements -----------------------------------------------------------
+  BodyState b;
+  ElementState e;
+  std::vector<int> e_local;       // element index within its shape
+  std::vector<int> body_first;    // first element of each body (elements of a body are contiguous)
+  long next_id = 0;
+  std::vector<char> shape_is_sphere;  // one element at the centroid: isotropic inertia, no lever arms
+  bool bodies_changed = false;        // bodies added/removed since the last drift
+
+  // ---- per-step element records ------------------------------------------------------
+  // Velocities at the force evaluation time t+dt, predicted from the half-step values with
+  // the previous forces (second-order accurate damping; plain half-step velocities bias
+  // strongly damped impacts by several per cent), copied with everything else a contact
+  // needs into one record per element (xr, kin), so the pair loop reads two records per
+  // pair instead of a dozen body arrays.
+  std::vector<ElementPos> xr;
+  std::vector<ElementKin> kin;
+  std::vector<int> elem_material;            // per element: its body's material
+  std::vector<int> elem_has_arm;             // per element: 1 for a clump element (int: see collect_pairs)
+  std::vector<Eigen::Vector3d> elem_arm;     // per element: centre − body centre (clumps; refreshed each step)
+  std::vector<double> inv_mass;              // per body
+  std::vector<Eigen::Vector3d> inv_inertia;  // per body, principal
+  bool derived_stale = true;                 // bodies added/removed/loaded since the last refresh
+  double max_disp2 = 0.0;                    // largest squared element displacement since the build
+
+  std::vector<std::array<int, 2>> sphere_runs;  // [first, last) runs of consecutive plain sphere bodies
+  std::vector<int> general_bodies;              // the other bodies (clumps)
+  int single_material = -1;                     // the material of every body, or −1 (mixed)
+
+  // ---- neighbours --------------------------------------------------------------------
+  NeighbourList nl;
+  double skin = 0.0, reach = 0.0;
+  bool rebuild_needed = true;
+  std::vector<int> pending_new_to_old;
+
+  // ---- walls and their contact memory ------------------------------------------------
+  std::vector<PlaneWall> planes;
+  std::vector<MeshWall> meshes;
+  std::vector<ContactHistory> plane_history;              // element × plane
+  std::vector<std::uint8_t> plane_active;                 // element × plane: history in use
+  std::vector<std::vector<int>> mesh_candidates;          // element → (mesh << 24 | tri) keys
+  std::vector<std::vector<MeshContactMemory>> mesh_memory;
+  std::vector<Eigen::Vector3d> mesh_ref_disp;             // mesh displacements at the last build
+  std::vector<int> plane_cand_offset, plane_cand;         // element → planes within reach (CSR)
+  std::vector<Eigen::Vector3d> plane_ref_disp;            // plane displacements at the last build
+  /// Elements with a wall within reach at the last build, or a mesh contact memory: the
+  /// only ones the wall loop visits (in a bed, most elements touch no wall).
+  std::vector<int> wall_elements;
+  // This step's wall positions and velocities, computed once per step, not per element.
+  std::vector<Eigen::Vector3d> plane_origin, plane_velocity, mesh_disp, mesh_velocity;
+
+  // ---- factories ---------------------------------------------------------------------
+  std::vector<FactoryState> factories;
+  std::mt19937_64 rng;
+
+  // ---- thread shares and per-thread buffers ------------------------------------------
+  std::vector<std::vector<Eigen::Vector3d>> tf, tt;  // per-thread force/torque buffers
+  std::vector<std::vector<PairRef>> pair_refs;       // per-thread pairs in contact this step
+  std::vector<std::unique_ptr<PairBatch>> batches;   // per-thread SoA batch for the pair kernel
+  std::vector<std::unique_ptr<PairBatch>> wall_batches;  // and for the wall kernel
+  std::size_t contacts = 0;
+  /// Thread t's mark: the force pass whose contacts it has finished writing to tf[t], tt[t].
+  struct alignas(64) DoneMark {
+    std::atomic<long> pass{0};
+  };
+  std::unique_ptr<DoneMark[]> contacts_done;
+  int contacts_done_size = 0;
+  long force_pass = 0;
+  /// The contact loop's shares: thread t evaluates the pairs and walls of elements
+  /// [first[t], first[t+1]) and writes forces to elements [first[t], written_end[t]) only
+  /// (its own and their partners j > i), so it clears and the reduction reads just those.
+  /// Shares of equal work, in units of a listed pair that is apart (the distance test, a
+  /// few ns): kContactWork per pair in contact at the build (gather, kernel, scatter),
+  /// kSphereWork per plain sphere and kClumpWork per clump element (integration and
+  /// records), kWallWork per wall candidate (the candidate test and a kernel lane), so
+  /// that neither the compressed floor layer of a bed nor a share with more bodies leaves
+  /// the other thread waiting. Counts, not timings: the same state and thread count give
+  /// the same shares and sums, bit for bit.
+  struct Partition {
+    int threads = 0;
+    long build = -1;  // stats.neighbour_builds it was made for
+    std::vector<int> first, written_end;
+    std::vector<int> drift_first;  // bodies: the drift's shares (see drift_share)
+  };
+  static constexpr long kContactWork = 8, kSphereWork = 4, kClumpWork = 16, kWallWork = 12;
+  Partition part;
+
+  // ---- energy-surge check ------------------------------------------------------------
+  // Energy-surge check, every step: kinetic energy may not grow by more than kSurgeFactor
+  // over its value kSurgeWindow steps earlier, unless it stays below the run's natural
+  // scale M (|g| 10 r_max + v²) (v: the largest prescribed body or wall speed).
+  static constexpr int kSurgeWindow = 16;
+  static constexpr double kSurgeFactor = 1e3;
+  std::array<double, kSurgeWindow> kinetic_history{};
+  double kinetic_now = 0.0;  // summed by the final half kick
+
+  // ---- set-up, bodies, neighbours, the step (simulation.cpp) -------------------------
+  void setup();
+  int append_body(const Particle& p);
+  /// Removes the bodies flagged in `gone`, keeping the order of the rest.
+  void remove_bodies(const std::vector<char>& gone);
+  void remove_escaped();
+  void rebuild();
+  bool needs_rebuild() const;
+  double energy_scale() const;
+  void check_energy_surge();
+  void step();
+
+  // ---- integration (integration.cpp) -------------------------------------------------
+  void refresh_body_constants();
+  /// Predicted velocities of body i and the records of its elements (positions current).
+  void refresh_records(int i, const Eigen::Matrix3d* R = nullptr);  // R: b.q[i]'s matrix, if at hand
+  void refresh_all_records();
+  /// First half kick and drift in one pass over the bodies (x, q and element positions at
+  /// t + dt, then the element records for the force loop). Throws if a body's state is no
+  /// longer finite.
+  void kick_and_drift();
+  /// Sphere bodies [lo, hi) of one run (their elements are consecutive too).
+  SphereRun sphere_run(int lo, int hi, bool track);
+
+  // ---- contacts (pair_contacts.cpp, wall_contacts.cpp) and the force pass --------------
+  struct Sink {
+    Eigen::Vector3d* F;
+    Eigen::Vector3d* T;
+    std::size_t contacts = 0;
+    double limit = 0.0;  // max_overlap
+    double worst = 0.0;  // largest overlap/radius seen beyond the limit
+    void overlap(double delta, double r) {
+      if (delta > limit * r) worst = std::max(worst, delta / r);
+    }
+  };
+  void collect_pairs(int begin, int end, std::vector<PairRef>& out) const;
+  void add_pair_contact(int i, int j, const Eigen::Vector3d& f, const Eigen::Vector3d& nxf, const Eigen::Vector3d& n,
+                        double li, double lj, double fn, const PairLaw& law, Sink& sink) const;
+  void pair_contact(int i, int k, Sink& sink);
+  void pair_contacts(const std::vector<PairRef>& pairs, Sink& sink, PairBatch& pb, const PairLaw* uniform);
+
+  /// Wall contacts waiting for the wall kernel (see hertz_mindlin_wall_batch): lanes of
+  /// element i, the wall's unit normal towards it, the centre's distance to the wall, the
+  /// wall's velocity, the pair law and the spring ξ; `tag` says where ξ goes back. The law
+  /// goes per lane (wall materials differ from the particles'); `arms`: some lanes may be
+  /// clump elements.
+  struct WallLanes {
+    WallLanes(PairBatch& batch, bool has_arms) : pb(&batch), arms(has_arms) { batch.uniform_law = nullptr; }
+    PairBatch* pb;
+    bool arms;
+    int n = 0;
+    int lane_i[PairBatch::kSize];
+    long tag[PairBatch::kSize];
+  };
+  void build_plane_candidates();
+  void list_wall_elements();
+  bool wall_contact(int i, const Eigen::Vector3d& n, double delta, const Eigen::Vector3d& wall_v, const PairLaw& law,
+                    ContactHistory& h, Eigen::Vector3d& fi, Eigen::Vector3d& ti, Sink& sink) const;
+  void add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d& normal, double gap, const Eigen::Vector3d& wall_v,
+                     const PairLaw& law, const Eigen::Vector3d& xi, long tag) const;
+  template <class Done>
+  void flush_wall_lanes(WallLanes& w, Sink& sink, Done&& done) const;
+  void plane_contacts(int begin, int end, Sink& sink, PairBatch& pb);
+  void mesh_contacts(int begin, int end, Sink& sink, PairBatch& pb, std::vector<MeshTouch>& touches,
+                     std::vector<MeshContactMemory>& old);
+
+  void partition_contacts(int threads);
+  std::array<int, 2> body_share(int tid, int nth) const;
+  std::array<int, 2> drift_share(int tid, int nth) const;
+  void compute_forces(bool predicted = false, double kick = 0.0);
+
+  // ---- factories (factories.cpp) -----------------------------------------------------
+  void run_factories();
+
+  // ---- small helpers the hot loops inline --------------------------------------------
+
+  /// Keeps the entries of v whose flag in `keep` is set (stride: entries per flag).
+  template <class T>
+  static void compact(std::vector<T>& v, const std::vector<char>& keep, std::size_t stride = 1) {
+    std::size_t out = 0;
+    for (std::size_t k = 0; k < keep.size(); ++k)
+      if (keep[k])
+        for (std::size_t s = 0; s < stride; ++s) v[out++] = std::move(v[k * stride + s]);
+    v.resize(out);
+  }
+
+  int body_end(int i) const {
+    return i + 1 < static_cast<int>(b.size()) ? body_first[i + 1] : static_cast<int>(e.size());
+  }
+
+  // ---- forces ------------------------------------------------------------------------
+  /// Distance from the body's centre to the contact point on element k at `lever` (element
+  /// centre to contact point) along −n: no square root for a plain sphere.
+  double body_lever(int k, double lever, const Eigen::Vector3d& n) const {
+    return elem_has_arm[k] ? (elem_arm[k] - lever * n).norm() : lever;
+  }
+
+  /// Calls sphere(lo, hi) for the parts of the sphere runs among the bodies [blo, bhi) and
+  /// general(i) for each other body among them.
+  template <class SphereFn, class GeneralFn>
+  void for_each_body(int blo, int bhi, SphereFn&& sphere, GeneralFn&& general) const {
+    for (const auto& [first, last] : sphere_runs) {
+      const int lo = std::max(first, blo), hi = std::min(last, bhi);
+      if (lo < hi) sphere(lo, hi);
+    }
+    for (auto it = std::lower_bound(general_bodies.begin(), general_bodies.end(), blo);
+         it != general_bodies.end() && *it < bhi; ++it)
+      general(*it);
+  }
+
+  /// Waits until `mark` (another thread's) holds `pass`: spinning, then yielding the core.
+  static void wait_for_mark(const std::atomic<long>& mark, long pass) {
+    for (int spin = 0; mark.load(std::memory_order_acquire) != pass; ++spin)
+      if (spin >= 256) std::this_thread::yield();
+  }
+
+  /// Σ over the threads that wrote element k of buf[thread][k], in thread order.
+  Eigen::Vector3d thread_sum(const std::vector<std::vector<Eigen::Vector3d>>& buf, int k) const {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int th = 0; th < part.threads && part.first[th] <= k; ++th)
+      if (k < part.written_end[th]) sum += buf[th][k];
+    return sum;
+  }
+
+  /// World angular velocity from angular momentum: ω = R I⁻¹ Rᵀ L.
+  [[gnu::always_inline]] Eigen::Vector3d omega_of(int i, const Eigen::Quaterniond& q, const Eigen::Vector3d& L) const {
+    if (shape_is_sphere[b.shape[i]]) return L * inv_inertia[i].x();
+    return omega_of(i, q.toRotationMatrix(), L);
+  }
+  /// The same with the rotation matrix R of the orientation already at hand.
+  [[gnu::always_inline]] Eigen::Vector3d omega_of(int i, const Eigen::Matrix3d& R, const Eigen::Vector3d& L) const {
+    if (shape_is_sphere[b.shape[i]]) return L * inv_inertia[i].x();
+    return R * (R.transpose() * L).cwiseProduct(inv_inertia[i]);
+  }
+  Eigen::Vector3d omega_of(int i, const Eigen::Quaterniond& q) const { return omega_of(i, q, b.L[i]); }
+
+  /// Half kick: v += F h/m, L += τ h, ω from L.
+  void kick_body(int i, double h) {
+    b.v[i] += b.force[i] * (h * inv_mass[i]);
+    b.L[i] += b.torque[i] * h;
+    b.omega[i] = omega_of(i, b.q[i]);
+  }
+
+  /// Translational + rotational kinetic energy of body i [J].
+  double body_kinetic_energy(std::size_t i) const {
+    return 0.5 * b.mass[i] * b.v[i].squaredNorm() + 0.5 * b.omega[i].dot(b.L[i]);
+  }
+};
+
+}  // namespace pb::dem

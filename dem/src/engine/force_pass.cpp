@@ -1,0 +1,119 @@
+// One force pass: wall motion at this time, the contact loop on every thread, the per-body
+// sums in a fixed thread order (no barrier: see below) and the final half kick.
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+
+#include "engine_state.hpp"
+#include "pb/core/error.hpp"
+
+namespace pb::dem {
+
+/// `predicted`: the element records are already current (kick_and_drift made them).
+/// `kick` > 0: also the final half kick by `kick` of every body, in the same pass as its
+/// force sum (the forces are still in cache), with the kinetic energy into kinetic_now.
+void Simulation::Impl::compute_forces(bool predicted, double kick) {
+  if (!predicted || derived_stale) refresh_all_records();
+  plane_origin.resize(planes.size());
+  plane_velocity.resize(planes.size());
+  for (std::size_t p = 0; p < planes.size(); ++p) {
+    const Motion& mo = sc.walls[planes[p].wall].motion;
+    plane_origin[p] = planes[p].point + mo.displacement(t);
+    plane_velocity[p] = mo.velocity_at(t);
+  }
+  mesh_disp.resize(meshes.size());
+  mesh_velocity.resize(meshes.size());
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    const Motion& mo = sc.walls[meshes[m].wall].motion;
+    mesh_disp[m] = mo.displacement(t);
+    mesh_velocity[m] = mo.velocity_at(t);
+  }
+  const bool parallel = e.size() > kParallelMin;
+  const int threads = parallel ? omp_get_max_threads() : 1;
+  tf.resize(threads);
+  tt.resize(threads);
+  pair_refs.resize(threads);
+  while (static_cast<int>(batches.size()) < threads) batches.push_back(std::make_unique<PairBatch>());
+  while (static_cast<int>(wall_batches.size()) < threads) wall_batches.push_back(std::make_unique<PairBatch>());
+  const int ne = static_cast<int>(e.size());
+  if (part.threads != threads || part.build != stats.neighbour_builds) partition_contacts(threads);
+  const PairLaw* uniform = single_material >= 0 ? &sc.materials.law(single_material, single_material) : nullptr;
+  if (contacts_done_size < threads) {
+    contacts_done = std::make_unique<DoneMark[]>(threads);
+    contacts_done_size = threads;
+  }
+  const long pass = ++force_pass;
+  std::size_t n_contacts = 0;
+  double worst = 0.0, kinetic = 0.0;
+#pragma omp parallel reduction(+ : n_contacts, kinetic) reduction(max : worst) if (parallel)
+  {
+    const int tid = omp_get_thread_num();
+    const int begin = part.first[tid], end = part.first[tid + 1];
+    tf[tid].resize(ne);
+    tt[tid].resize(ne);
+    std::fill(tf[tid].begin() + begin, tf[tid].begin() + part.written_end[tid], Eigen::Vector3d::Zero());
+    std::fill(tt[tid].begin() + begin, tt[tid].begin() + part.written_end[tid], Eigen::Vector3d::Zero());
+    Sink sink{tf[tid].data(), tt[tid].data()};
+    sink.limit = sc.max_overlap;
+    std::vector<MeshTouch> touches;
+    std::vector<MeshContactMemory> memory;
+    auto& pairs = pair_refs[tid];
+    collect_pairs(begin, end, pairs);
+    pair_contacts(pairs, sink, *batches[tid], uniform);
+    plane_contacts(begin, end, sink, *wall_batches[tid]);
+    mesh_contacts(begin, end, sink, *wall_batches[tid], touches, memory);
+    contacts_done[tid].pass.store(pass, std::memory_order_release);
+    n_contacts += sink.contacts;
+    worst = std::max(worst, sink.worst);
+    // Per body, in a fixed order over threads: gravity + Σ element forces, and the
+    // element torques plus arm × force about the centre of mass.
+    // Plain spheres: element k is the body, no arm (the kick in blocks of the sphere
+    // integrator's chunk size, while the block's forces are in the L1 cache).
+    auto sum_spheres = [&](int lo, int hi) {
+      for (int c0 = lo; c0 < hi; c0 += kSphereChunk) {
+        const int c1 = std::min(hi, c0 + kSphereChunk);
+        for (int ib = c0, k = body_first[c0]; ib < c1; ++ib, ++k) {
+          b.force[ib] = b.mass[ib] * sc.gravity + thread_sum(tf, k);
+          b.torque[ib] = thread_sum(tt, k);
+        }
+        if (kick > 0.0) kinetic += kick_spheres(sphere_run(c0, c1, false), kick, &b.mass[c0]);
+      }
+    };
+    auto sum_general = [&](int ib) {
+      Eigen::Vector3d f = b.mass[ib] * sc.gravity, tq = Eigen::Vector3d::Zero();
+      for (int k = body_first[ib], last = body_end(ib); k < last; ++k) {
+        const Eigen::Vector3d fe = thread_sum(tf, k), te = thread_sum(tt, k);
+        f += fe;
+        tq += elem_has_arm[k] ? Eigen::Vector3d(te + elem_arm[k].cross(fe)) : te;
+      }
+      b.force[ib] = f;
+      b.torque[ib] = tq;
+      if (kick > 0.0) {
+        kick_body(ib, kick);
+        kinetic += body_kinetic_energy(ib);
+      }
+    };
+    // No barrier: only the threads before this one write to its elements (pairs run
+    // from i to j > i), and only below `shared`, the end of their written ranges. So the
+    // bodies above it are summed at once, and the rest once those threads have marked
+    // their contacts done (a thread that finished its contacts early sums meanwhile).
+    const auto [blo, bhi] = body_share(tid, threads);
+    int shared = 0;
+    for (int th = 0; th < tid; ++th) shared = std::max(shared, part.written_end[th]);
+    const int bmid = static_cast<int>(
+        std::lower_bound(body_first.begin() + blo, body_first.begin() + bhi, shared) - body_first.begin());
+    for_each_body(bmid, bhi, sum_spheres, sum_general);
+    for (int th = 0; th < tid; ++th) wait_for_mark(contacts_done[th].pass, pass);
+    for_each_body(blo, bmid, sum_spheres, sum_general);
+  }
+  contacts = n_contacts;
+  if (kick > 0.0) kinetic_now = kinetic;
+  if (worst > sc.max_overlap)
+    throw Error(fmt::format("dem: blow-up at t = {:.6g} s: an overlap reached {:.0f} % of a sphere radius "
+                            "(limit {:.0f} %); the time step {:.3g} s is probably too large for the stiffness, "
+                            "or particles were inserted overlapping",
+                            t, 100 * worst, 100 * sc.max_overlap, dt));
+}
+
+}  // namespace pb::dem

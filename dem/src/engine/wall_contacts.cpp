@@ -1,0 +1,197 @@
+// Particle–wall contacts: planes and cylinders (analytic) and triangle meshes (faces, edges
+// and vertices), Hertz–Mindlin ones through the wall kernel, JKR ones one by one; and the
+// walls each element may reach, found at each neighbour-list build.
+#include <algorithm>
+
+#include "engine_state.hpp"
+
+namespace pb::dem {
+
+/// Planes (and cylinders) within r + reach of each element at this build, as CSR rows;
+/// a plane history left in use by an element now out of reach is ended (it cannot be
+/// touching: the reach covers the skin and the JKR break distance).
+void Simulation::Impl::build_plane_candidates() {
+  const int ne = static_cast<int>(e.size());
+  plane_ref_disp.resize(planes.size());
+  for (std::size_t p = 0; p < planes.size(); ++p) plane_ref_disp[p] = sc.walls[planes[p].wall].motion.displacement(t);
+  plane_cand_offset.assign(ne + 1, 0);
+  plane_cand.clear();
+  Eigen::Vector3d n;
+  for (int i = 0; i < ne; ++i) {
+    for (std::size_t p = 0; p < planes.size(); ++p) {
+      const std::size_t slot = i * planes.size() + p;
+      if (planes[p].gap(e.x[i], planes[p].point + plane_ref_disp[p], n) < e.r[i] + reach) {
+        plane_cand.push_back(static_cast<int>(p));
+      } else if (plane_active[slot]) {
+        plane_history[slot] = ContactHistory{};
+        plane_active[slot] = 0;
+      }
+    }
+    plane_cand_offset[i + 1] = static_cast<int>(plane_cand.size());
+  }
+}
+
+/// Elements with a wall within reach at the last build, or a mesh contact memory: the
+/// only ones the wall loop visits (in a bed, most elements touch no wall).
+void Simulation::Impl::list_wall_elements() {
+  wall_elements.clear();
+  for (int i = 0; i < static_cast<int>(e.size()); ++i)
+    if (plane_cand_offset[i + 1] > plane_cand_offset[i] || !mesh_candidates[i].empty() || !mesh_memory[i].empty())
+      wall_elements.push_back(i);
+}
+
+/// One contact between element i and a wall (plane, cylinder or mesh triangle) moving at
+/// `wall_v`; n points from the wall to i. Adds to fi/ti; false if not in contact.
+bool Simulation::Impl::wall_contact(int i, const Eigen::Vector3d& n, double delta, const Eigen::Vector3d& wall_v, const PairLaw& law,
+                                    ContactHistory& h, Eigen::Vector3d& fi, Eigen::Vector3d& ti, Sink& sink) const {
+  const ElementPos& pi = xr[i];
+  const ElementKin& ki = kin[i];
+  const double li = pi.r - 0.5 * delta;
+  const ContactKinematics k{n, delta, pi.r, ki.m, ki.v - li * ki.w.cross(n) - wall_v};
+  const ContactResult c = evaluate_contact(law, k, dt, h);
+  if (!c.active) return false;
+  ++sink.contacts;
+  sink.overlap(delta, pi.r);
+  fi += c.force;
+  ti -= li * n.cross(c.force);
+  if (law.mu_r > 0.0)
+    ti += rolling_torque(law.mu_r, c.fn_magnitude, body_lever(i, li, n), spin_direction(ki.w), ki.roll_cap);
+  return true;
+}
+
+void Simulation::Impl::add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d& normal, double gap, const Eigen::Vector3d& wall_v,
+                                     const PairLaw& law, const Eigen::Vector3d& xi, long tag) const {
+  PairBatch& pb = *w.pb;
+  const int n = w.n++;
+  const ElementKin& ki = kin[i];
+  w.lane_i[n] = i;
+  w.tag[n] = tag;
+  pb.dx[n] = normal.x(), pb.dy[n] = normal.y(), pb.dz[n] = normal.z();
+  pb.ri[n] = xr[i].r, pb.rj[n] = gap, pb.mi[n] = ki.m;
+  const Eigen::Vector3d dv = ki.v - wall_v;
+  pb.dvx[n] = dv.x(), pb.dvy[n] = dv.y(), pb.dvz[n] = dv.z();
+  pb.wix[n] = ki.w.x(), pb.wiy[n] = ki.w.y(), pb.wiz[n] = ki.w.z();
+  pb.xix[n] = xi.x(), pb.xiy[n] = xi.y(), pb.xiz[n] = xi.z();
+  pb.capi[n] = ki.roll_cap;
+  if (w.arms) {
+    pb.hasi[n] = elem_has_arm[i];
+    if (elem_has_arm[i]) pb.aix[n] = elem_arm[i].x(), pb.aiy[n] = elem_arm[i].y(), pb.aiz[n] = elem_arm[i].z();
+  }
+  pb.E_star[n] = law.E_star, pb.G_star[n] = law.G_star, pb.beta[n] = law.beta, pb.mu[n] = law.mu;
+  pb.root_st_over_sn[n] = law.root_st_over_sn, pb.mu_r[n] = law.mu_r;
+}
+
+/// Evaluates the waiting lanes, hands each lane's ξ and contact state to
+/// done(tag, i, ξ, touching), and adds the forces and torques to the sums in lane order.
+template <class Done>
+void Simulation::Impl::flush_wall_lanes(WallLanes& w, Sink& sink, Done&& done) const {
+  PairBatch& pb = *w.pb;
+  if (hertz_mindlin_wall_batch(pb, w.n, dt, sink.limit, w.arms) > 0)
+    for (int c = 0; c < w.n; ++c)
+      if (pb.touching[c] != 0.0) sink.overlap(pb.delta[c], pb.ri[c]);
+  for (int c = 0; c < w.n; ++c) {
+    const int i = w.lane_i[c];
+    const bool touching = pb.touching[c] != 0.0;
+    done(w.tag[c], i, Eigen::Vector3d(pb.xix[c], pb.xiy[c], pb.xiz[c]), touching);
+    if (!touching) continue;
+    ++sink.contacts;
+    sink.F[i] += Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
+    sink.T[i] += Eigen::Vector3d(pb.tix[c], pb.tiy[c], pb.tiz[c]);
+  }
+  w.n = 0;
+}
+
+/// Plane and cylinder wall contacts of the wall elements in [begin, end): Hertz–Mindlin
+/// contacts through the wall kernel, JKR ones one by one (wall_contact).
+void Simulation::Impl::plane_contacts(int begin, int end, Sink& sink, PairBatch& pb) {
+  if (planes.empty()) return;
+  WallLanes w(pb, !general_bodies.empty());
+  auto done = [&](long slot, int, const Eigen::Vector3d& xi, bool touching) {
+    plane_history[slot].xi = xi;
+    plane_active[slot] = touching;
+  };
+  for (auto it = std::lower_bound(wall_elements.begin(), wall_elements.end(), begin);
+       it != wall_elements.end() && *it < end; ++it) {
+    const int i = *it;
+    const Eigen::Vector3d x(xr[i].x, xr[i].y, xr[i].z);
+    for (int q = plane_cand_offset[i]; q < plane_cand_offset[i + 1]; ++q) {
+      const int p = plane_cand[q];
+      Eigen::Vector3d normal;
+      const double gap = planes[p].gap(x, plane_origin[p], normal);
+      const double delta = xr[i].r - gap;
+      const std::size_t slot = i * planes.size() + p;
+      if (delta <= 0.0) {  // apart: touch the history only if it is in use
+        if (!plane_active[slot]) continue;
+        if (!plane_history[slot].bonded) {
+          plane_history[slot] = ContactHistory{};
+          plane_active[slot] = 0;
+          continue;
+        }
+      }
+      const PairLaw& law = sc.materials.law(elem_material[i], planes[p].material);
+      if (law.gamma > 0.0) {
+        ContactHistory& h = plane_history[slot];
+        const bool in = wall_contact(i, normal, delta, plane_velocity[p], law, h, sink.F[i], sink.T[i], sink);
+        plane_active[slot] = in || h.bonded;
+        continue;
+      }
+      add_wall_lane(w, i, normal, gap, plane_velocity[p], law, plane_history[slot].xi, static_cast<long>(slot));
+      if (w.n == PairBatch::kSize) flush_wall_lanes(w, sink, done);
+    }
+  }
+  if (w.n > 0) flush_wall_lanes(w, sink, done);
+}
+
+/// Triangle-mesh wall contacts of the wall elements in [begin, end): the touched faces,
+/// edges and vertices (resolve_mesh_touches), Hertz–Mindlin contacts through the wall
+/// kernel, JKR ones one by one; each element's contact memory rebuilt from the touching ones.
+void Simulation::Impl::mesh_contacts(int begin, int end, Sink& sink, PairBatch& pb, std::vector<MeshTouch>& touches,
+                                     std::vector<MeshContactMemory>& old) {
+  if (meshes.empty()) return;
+  WallLanes w(pb, !general_bodies.empty());
+  auto done = [&](long key, int i, const Eigen::Vector3d& xi, bool touching) {
+    if (touching) mesh_memory[i].push_back({key, ContactHistory{xi, false}});
+  };
+  for (auto it = std::lower_bound(wall_elements.begin(), wall_elements.end(), begin);
+       it != wall_elements.end() && *it < end; ++it) {
+    const int i = *it;
+    if (mesh_candidates[i].empty() && mesh_memory[i].empty()) continue;
+    const ElementPos pi = xr[i];
+    const Eigen::Vector3d x(pi.x, pi.y, pi.z);
+    old.swap(mesh_memory[i]);  // this step's contacts are pushed as they are evaluated
+    mesh_memory[i].clear();
+    for (std::size_t m = 0; m < meshes.size(); ++m) {
+      const Wall& wall = sc.walls[meshes[m].wall];
+      const Eigen::Vector3d p = x - mesh_disp[m];
+      touches.clear();
+      for (int key : mesh_candidates[i]) {
+        if (static_cast<std::size_t>(key >> 24) != m) continue;
+        const int f = key & 0xFFFFFF;
+        const ClosestPoint cp = closest_point_on_triangle(wall.mesh, f, p);
+        const double dist = (p - cp.point).norm();
+        if (dist < pi.r + reach && dist > 0.0) touches.push_back({f, cp, dist});
+      }
+      resolve_mesh_touches(wall.mesh, p, touches);
+      const PairLaw& law = sc.materials.law(elem_material[i], wall.material);
+      for (const auto& tch : touches) {
+        const long key = (static_cast<long>(m) << 32) | tch.triangle;
+        ContactHistory h;
+        for (const auto& o : old)
+          if (o.key == key) h = o.history;
+        const double delta = pi.r - tch.distance;
+        if (delta <= 0.0 && !h.bonded) continue;
+        const Eigen::Vector3d n = (p - tch.cp.point) / tch.distance;
+        if (law.gamma > 0.0) {
+          if (wall_contact(i, n, delta, mesh_velocity[m], law, h, sink.F[i], sink.T[i], sink))
+            mesh_memory[i].push_back({key, h});
+          continue;
+        }
+        add_wall_lane(w, i, n, tch.distance, mesh_velocity[m], law, h.xi, key);
+        if (w.n == PairBatch::kSize) flush_wall_lanes(w, sink, done);
+      }
+    }
+  }
+  if (w.n > 0) flush_wall_lanes(w, sink, done);
+}
+
+}  // namespace pb::dem

@@ -1,0 +1,80 @@
+// walls: [{plane | rectangle | box | cylinder | mesh (+ units), material, motion, name}].
+#include <fmt/format.h>
+
+#include "pb/core/mesh_file.hpp"
+#include "pb/core/units.hpp"
+#include "pb/dem/scenario_reader.hpp"
+#include "scenario_sections.hpp"
+
+namespace pb::dem {
+namespace {
+
+Motion read_motion(const ConfigNode& n) {
+  n.allow({"type", "velocity", "amplitude", "frequency", "axis", "start"});
+  Motion m;
+  const auto type = n.text("type");
+  m.start = n.number("start", 0.0);
+  if (type == "translate") {
+    m.kind = Motion::Kind::translate;
+    m.velocity = n.vec3("velocity");
+  } else if (type == "vibrate") {
+    m.kind = Motion::Kind::vibrate;
+    m.amplitude = n.number("amplitude");
+    m.frequency = n.number("frequency");
+    m.axis = n.vec3("axis", Eigen::Vector3d::UnitZ());
+  } else {
+    n.fail("type", fmt::format("'{}' is not a motion (use translate or vibrate)", type));
+  }
+  return m;
+}
+
+}  // namespace
+
+void read_walls(const ConfigNode& root, Scenario& s) {
+  for (const auto& n : root.list("walls")) {
+    n.allow({"plane", "rectangle", "box", "cylinder", "mesh", "units", "material", "motion", "name"});
+    Wall w;
+    w.name = n.text("name", n.key());
+    w.material = material_ref(n, "material", s);
+    const int kinds = n.has("plane") + n.has("rectangle") + n.has("box") + n.has("cylinder") + n.has("mesh");
+    if (kinds != 1) n.fail("give exactly one of plane, rectangle, box, cylinder, mesh");
+    if (n.has("units") && !n.has("mesh")) n.fail("units", "only applies to mesh walls");
+    if (n.has("plane")) {
+      const ConfigNode p = n.need("plane");
+      p.allow({"point", "normal"});
+      w.kind = Wall::Kind::plane;
+      w.point = p.vec3("point");
+      w.normal = p.vec3("normal");
+    } else if (n.has("rectangle")) {
+      // A finite plane: corner + two edge vectors, as a two-triangle mesh wall (edges and
+      // corners then contact like any mesh feature).
+      const ConfigNode r = n.need("rectangle");
+      r.allow({"corner", "edge1", "edge2"});
+      const Eigen::Vector3d c = r.vec3("corner"), e1 = r.vec3("edge1"), e2 = r.vec3("edge2");
+      if (!(e1.cross(e2).norm() > 0)) r.fail("edge1 and edge2 must span a plane");
+      w.kind = Wall::Kind::mesh;
+      w.mesh = rectangle_mesh(c, e1, e2);
+    } else if (n.has("box")) {
+      const ConfigNode b = n.need("box");
+      b.allow({"min", "max"});
+      w.kind = Wall::Kind::box;
+      w.min = b.vec3("min");
+      w.max = b.vec3("max");
+    } else if (n.has("cylinder")) {
+      const ConfigNode c = n.need("cylinder");
+      c.allow({"point", "axis", "radius"});
+      w.kind = Wall::Kind::cylinder;
+      w.point = c.vec3("point");
+      w.normal = c.vec3("axis");
+      w.radius = c.number("radius");
+    } else {
+      w.kind = Wall::Kind::mesh;
+      const double scale = length_unit_to_metres(n.text("units", "m"), n.where("units"));
+      w.mesh = read_mesh_file(n.file_path("mesh"), scale, n.where("mesh"));
+    }
+    if (n.has("motion")) w.motion = read_motion(n.need("motion"));
+    s.walls.push_back(std::move(w));
+  }
+}
+
+}  // namespace pb::dem

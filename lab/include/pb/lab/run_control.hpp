@@ -1,0 +1,53 @@
+#pragma once
+/// How a lab test runs: where (if anywhere) it writes, how many threads, progress,
+/// checkpoints and cancellation. The default writes nothing and prints nothing, so an
+/// optimiser can call a test in-process as often as it likes.
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "pb/core/error.hpp"
+
+namespace pb::lab {
+
+/// A progress report, sent every `RunControl::progress_every` seconds of wall time.
+struct Progress {
+  std::string label;           ///< e.g. "heap"
+  double time = 0;             ///< simulated time [s]
+  double max_time = 0;         ///< the run's limit [s]
+  double fed = 1;              ///< fraction of the factories' mass or count inserted (1: none)
+  std::size_t particles = 0;
+  double rms_speed = 0;        ///< [m/s]
+  double sphere_steps_per_s = 0;
+  double eta_seconds = 0;      ///< wall time to max_time at the current rate (an upper bound)
+};
+
+struct RunControl {
+  /// Output folder: the report, final state, profile and geometry go here. None: no file at
+  /// all (no checkpoints either).
+  std::optional<std::filesystem::path> out_dir;
+  int threads = 0;                                  ///< OpenMP threads for this run (0: default)
+  std::function<void(const Progress&)> progress;   ///< none: silent
+  double progress_every = 2.0;                      ///< [s of wall time]
+  /// heap and pack: checkpoint.bin + <test>_state.json in out_dir every `checkpoint_every`
+  /// seconds of simulated time and at the end (0: off); `resume` continues from them, bit
+  /// for bit.
+  double checkpoint_every = 0.05;
+  bool resume = false;
+  /// Checked at every measurement check; when set, the run stops by throwing Cancelled.
+  const std::atomic<bool>* cancel = nullptr;
+
+  bool writes() const { return out_dir.has_value(); }
+};
+
+/// Thrown by a run whose RunControl::cancel was set.
+struct Cancelled : Error {
+  Cancelled() : Error("run cancelled") {}
+};
+
+/// A progress callback that prints one line per report (with percent fed and the ETA).
+std::function<void(const Progress&)> progress_printer();
+
+}  // namespace pb::lab

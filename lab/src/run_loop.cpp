@@ -1,0 +1,127 @@
+// The checked run loop of every lab test: measurement checks and checkpoints on fixed grids
+// of simulated time (so a resumed run checks at the same steps), progress, cancellation.
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "lab_common.hpp"
+#include "pb/core/atomic_file.hpp"
+#include "pb/core/json_file.hpp"
+#include "pb/core/log.hpp"
+
+namespace pb::lab {
+
+ThreadScope::ThreadScope(int threads) : previous_(omp_get_max_threads()) {
+  if (threads > 0) omp_set_num_threads(threads);
+}
+ThreadScope::~ThreadScope() { omp_set_num_threads(previous_); }
+
+bool SettleTracker::update(double t, double rms, bool ready) {
+  if (!ready || rms >= spec.speed) {
+    since = -1;
+    return false;
+  }
+  if (since < 0) since = t;
+  return t - since >= spec.time;
+}
+
+Checkpointing lab_checkpoints(Simulation& sim, const RunControl& rc, const std::string& kind,
+                              std::function<nlohmann::json()> state) {
+  if (!rc.out_dir || rc.checkpoint_every < 0) return {};
+  return {rc.checkpoint_every, [&sim, dir = *rc.out_dir, kind, state = std::move(state)] {
+            nlohmann::json st = state();
+            st["time"] = sim.time();
+            sim.save_checkpoint(dir / "checkpoint.bin");
+            write_file_atomic(dir / (kind + "_state.json"), st.dump() + "\n");
+          }};
+}
+
+nlohmann::json resume_lab_run(Simulation& sim, const RunControl& rc, const std::string& kind) {
+  if (!rc.out_dir) throw Error(fmt::format("{}: --resume needs the output folder of the run", kind));
+  const auto ck = *rc.out_dir / "checkpoint.bin", state = *rc.out_dir / (kind + "_state.json");
+  if (!std::filesystem::exists(ck) || !std::filesystem::exists(state))
+    throw Error(fmt::format("{}: --resume: no checkpoint.bin and {}_state.json in {}", kind, kind, rc.out_dir->string()));
+  sim.load_checkpoint(ck);
+  nlohmann::json st = read_json_file(state);
+  if (!st.contains("time") || !st["time"].is_number() || st["time"].get<double>() != sim.time())
+    throw Error(fmt::format("{}: --resume: {} and checkpoint.bin are from different times (interrupted while saving?)",
+                            kind, state.string()));
+  log::info("{}: resumed at t = {:.4f} s", kind, sim.time());
+  return st;
+}
+
+namespace {
+
+/// Fraction of what the factories will insert that is in (by mass, or by count).
+double fed_fraction(const Simulation& sim) {
+  const auto& f = sim.scenario().factories;
+  if (f.empty() || sim.factories_done()) return 1.0;
+  double want = 0, have = 0;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    if (f[k].count_mode()) {
+      const double m = sim.scenario().materials.material(f[k].material).density * sim.scenario().shapes[f[k].shape].volume;
+      want += f[k].count * m;
+    } else {
+      want += f[k].total_mass;
+    }
+    have += sim.factory_mass(static_cast<int>(k));
+  }
+  return want > 0 ? std::min(1.0, have / want) : 1.0;
+}
+
+}  // namespace
+
+std::function<void(const Progress&)> progress_printer() {
+  return [](const Progress& p) {
+    log::info("{}: t = {:.3f} s (max {:.3g}), fed {:.0f} %, {} particles, rms speed {:.3g} m/s, {:.3g} sphere-steps/s, "
+              "ETA ≤ {:.0f} s",
+              p.label, p.time, p.max_time, 100 * p.fed, p.particles, p.rms_speed, p.sphere_steps_per_s, p.eta_seconds);
+  };
+}
+
+bool run_checked(Simulation& sim, double check_dt, double max_time, const RunControl& rc, const std::string& label,
+                 const std::function<bool()>& check, const Checkpointing& ck) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto last = start;
+  const long steps0 = sim.stats().steps;
+  const double t0 = sim.time();
+  auto next_on_grid = [&](double every) { return (std::floor(sim.time() / every + 0.5) + 1) * every; };
+  double next_check = next_on_grid(check_dt);
+  double next_ck = ck.every > 0 ? next_on_grid(ck.every) : std::numeric_limits<double>::infinity();
+  while (sim.time() < max_time - 0.5 * sim.dt()) {
+    sim.step();
+    if (sim.time() < next_check - 0.5 * sim.dt()) continue;
+    next_check = next_on_grid(check_dt);
+    if (rc.cancel && rc.cancel->load(std::memory_order_relaxed)) throw Cancelled();
+    const bool done = check();
+    if (sim.time() >= next_ck - 0.5 * sim.dt()) {
+      ck.save_now();
+      next_ck = next_on_grid(ck.every);
+    }
+    if (done) return true;
+    if (rc.progress) {
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - last).count() >= rc.progress_every) {
+        last = now;
+        const double wall = std::chrono::duration<double>(now - start).count();
+        Progress p;
+        p.label = label;
+        p.time = sim.time();
+        p.max_time = max_time;
+        p.fed = fed_fraction(sim);
+        p.particles = sim.bodies().size();
+        p.rms_speed = rms_speed(sim);
+        p.sphere_steps_per_s = (sim.stats().steps - steps0) / wall * sim.elements().size();
+        p.eta_seconds = sim.time() > t0 ? wall * (max_time - sim.time()) / (sim.time() - t0) : 0.0;
+        rc.progress(p);
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace pb::lab
