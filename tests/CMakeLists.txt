@@ -41,12 +41,16 @@ add_dependencies(pb_imaging_tests powderbench)
 target_compile_definitions(pb_imaging_tests PRIVATE PB_CLI="$<TARGET_FILE:powderbench>")
 gtest_discover_tests(pb_imaging_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
-add_executable(pb_lab_tests
-  lab/lab_api_test.cpp
-  lab/parameter_set_test.cpp
-  lab/config_node_test.cpp)
-target_include_directories(pb_lab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pb_lab_tests PRIVATE pb_lab pb_dem pb_core GTest::gtest_main pb_warnings nlohmann_json::nlohmann_json)
-add_dependencies(pb_lab_tests powderbench)
-target_compile_definitions(pb_lab_tests PRIVATE PB_CLI="$<TARGET_FILE:powderbench>" PB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(pb_lab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+# A suite of the newer modules: its sources, the libraries it tests.
+function(pb_test_suite name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} pb_core GTest::gtest_main pb_warnings nlohmann_json::nlohmann_json)
+  add_dependencies(${name} powderbench)
+  target_compile_definitions(${name} PRIVATE PB_CLI="$<TARGET_FILE:powderbench>" PB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+pb_test_suite(pb_lab_tests SOURCES lab/lab_api_test.cpp lab/parameter_set_test.cpp lab/config_node_test.cpp LIBS pb_lab pb_dem)
+pb_test_suite(pb_calibrate_tests SOURCES calibrate/calibrate_test.cpp calibrate/calibrate_dem_test.cpp LIBS pb_calibrate pb_lab)

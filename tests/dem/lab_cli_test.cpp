@@ -11,20 +11,13 @@
 #include "pb/core/error.hpp"
 #include "pb/dem/scenario.hpp"
 #include "pb/dem/scenario_reader.hpp"
+#include "support/bead_configs.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pb::dem {
 namespace {
 
-const std::string kBeads2mm =
-    "materials:\n"
-    "  glass: {density: 2500, shear_modulus: 1.0e7, poisson: 0.25}\n"
-    "  perspex: {density: 1190, shear_modulus: 1.0e8, poisson: 0.25}\n"
-    "interactions:\n"
-    "  - {pair: [glass, glass], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}\n"
-    "  - {pair: [glass, perspex], restitution: 0.5, friction: 0.3, rolling_friction: 0.1}\n"
-    "shapes:\n"
-    "  bead: {sphere: 1.0e-3}\n";
+using test::kBeads2mm;
 
 nlohmann::json read_json(const std::filesystem::path& p) { return nlohmann::json::parse(test::read_text(p)); }
 

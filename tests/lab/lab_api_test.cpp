@@ -12,24 +12,13 @@
 #include "pb/lab/lab_config.hpp"
 #include "pb/lab/lab_tests.hpp"
 #include "pb/lab/pack.hpp"
+#include "support/bead_configs.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pb::lab {
 namespace {
 
-const std::string kBeads =
-    "materials:\n"
-    "  glass: {density: 2500, shear_modulus: 1.0e7, poisson: 0.25}\n"
-    "  perspex: {density: 1190, shear_modulus: 1.0e8, poisson: 0.25}\n"
-    "  steel: {density: 7800, shear_modulus: 1.0e7, poisson: 0.25}\n"
-    "interactions:\n"
-    "  - {pair: [glass, glass], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}\n"
-    "  - {pair: [glass, perspex], restitution: 0.5, friction: 0.3, rolling_friction: 0.1}\n"
-    "  - {pair: [steel, steel], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}\n"
-    "  - {pair: [steel, glass], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}\n"
-    "  - {pair: [steel, perspex], restitution: 0.5, friction: 0.3, rolling_friction: 0.1}\n"
-    "shapes:\n"
-    "  bead: {sphere: 1.0e-3}\n";
+const std::string& kBeads = test::kBeads2mm;
 
 const std::string kTinyHeap =
     "seed: 5\n"
