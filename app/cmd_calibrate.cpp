@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "pb/calibrate/calibration.hpp"
 #include "pb/calibrate/cohesion.hpp"
+#include "pb/calibrate/mpi_farm.hpp"
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
 
@@ -58,20 +59,27 @@ void add_calibrate_command(CLI::App& app, Action& action) {
       if (!o.resume && std::filesystem::exists(*o.out_dir / "history.jsonl"))
         throw Error(fmt::format("calibrate: {} already has a history.jsonl: give --resume to continue it, or another -o",
                                 o.out_dir->string()));
-      const auto r = calibrate::calibrate(cfg, calibrate::lab_evaluator(cfg, *o.out_dir / "runs", a->threads), o);
-      const auto j = calibrate::to_json(r, cfg);
-      if (r.best >= 0) {
-        log::info("calibrate: best of {} evaluations: evaluation {} (objective {:.4g}){}", r.history.size(),
-                  j["best_evaluation"].get<int>(), j["objective"].get<double>(), r.converged ? ", every target within the stop band" : "");
-        for (const auto& [path, p] : j["parameters"].items()) log::info("  {} = {:.5g}", path, p["value"].get<double>());
-        for (const auto& t : j["targets"])
-          log::info("  {} {}: {:.4g} ± {:.2g} (target {:.4g} ± {:.2g})", t["test"].get<std::string>(),
-                    t["quantity"].get<std::string>(), t["verified"].get<double>(), t["spread"].get<double>(),
-                    t["target"].get<double>(), t["sigma"].get<double>());
-      }
-      for (const auto& w : r.warnings) log::warn("calibrate: {}", w);
-      log::info("calibrate: history.jsonl and calibration.json in {}", o.out_dir->string());
-      return 0;
+      // Under mpirun (a PB_WITH_MPI build) rank 0 drives and the other ranks evaluate.
+      int argc = 0;
+      char** argv = nullptr;
+      const auto local = calibrate::lab_evaluator(cfg, *o.out_dir / "runs", a->threads);
+      return calibrate::run_with_mpi(argc, argv, local, [&](const calibrate::Evaluator& evaluate, int workers) {
+        if (workers > 1) o.jobs = workers;
+        const auto r = calibrate::calibrate(cfg, evaluate, o);
+        const auto j = calibrate::to_json(r, cfg);
+        if (r.best >= 0) {
+          log::info("calibrate: best of {} evaluations: evaluation {} (objective {:.4g}){}", r.history.size(),
+                    j["best_evaluation"].get<int>(), j["objective"].get<double>(), r.converged ? ", every target within the stop band" : "");
+          for (const auto& [path, p] : j["parameters"].items()) log::info("  {} = {:.5g}", path, p["value"].get<double>());
+          for (const auto& t : j["targets"])
+            log::info("  {} {}: {:.4g} ± {:.2g} (target {:.4g} ± {:.2g})", t["test"].get<std::string>(),
+                      t["quantity"].get<std::string>(), t["verified"].get<double>(), t["spread"].get<double>(),
+                      t["target"].get<double>(), t["sigma"].get<double>());
+        }
+        for (const auto& w : r.warnings) log::warn("calibrate: {}", w);
+        log::info("calibrate: history.jsonl and calibration.json in {}", o.out_dir->string());
+        return 0;
+      });
     };
   });
 

@@ -16,6 +16,7 @@
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
+#include "pb/core/plot.hpp"
 
 namespace pb::calibrate {
 namespace {
@@ -339,6 +340,81 @@ std::vector<ParameterRange> parameter_ranges(const Loop& L, const Eigen::VectorX
   return r;
 }
 
+/// objective.png; <quantity>_vs_<k>.png per target and parameter (the evaluations with their
+/// replicate spread, the target band, the surrogate through the best point); misfit_map.png
+/// for two parameters (the surrogate's predicted misfit, log10, with the evaluated points).
+void write_plots(const Loop& L, const CalibrationResult& r, const std::filesystem::path& dir) {
+  plot::Figure obj;
+  obj.title = "calibration: objective per evaluation";
+  obj.x_label = "evaluation";
+  obj.y_label = "objective sum((sim - target)/sigma)^2";
+  obj.log_y = true;
+  plot::Series pts, best;
+  pts.label = "evaluations (failed ones left out)";
+  best.style = plot::Series::Style::line;
+  best.colour = 3;
+  best.label = "best so far";
+  double b = std::numeric_limits<double>::infinity();
+  for (const auto& e : r.history) {
+    if (e.ok) pts.x.push_back(e.index), pts.y.push_back(std::max(e.objective, 1e-6)), b = std::min(b, e.objective);
+    if (std::isfinite(b)) best.x.push_back(e.index), best.y.push_back(std::max(b, 1e-6));
+  }
+  obj.series = {pts, best};
+  plot::write_png(dir / "objective.png", obj);
+  if (r.best < 0 || L.gps.empty() || !L.gps[0].fitted()) return;
+  const Eigen::VectorXd ub = L.to_u(r.history[r.best].x);
+  for (std::size_t t = 0; t < L.targets.size(); ++t)
+    for (int k = 0; k < L.d; ++k) {
+      const auto& p = L.c.parameters[k];
+      plot::Figure f;
+      f.title = fmt::format("{} vs {}", L.targets[t].quantity, p.path);
+      f.x_label = p.path;
+      f.y_label = L.targets[t].quantity;
+      f.bands = {{L.targets[t].value - L.targets[t].sigma, L.targets[t].value + L.targets[t].sigma, "target +/- sigma"}};
+      plot::Series ev, gp, lo, hi;
+      ev.label = "DEM (mean, replicate spread)";
+      for (const auto& e : r.history) {
+        if (!e.ok) continue;
+        ev.x.push_back(e.x[k]);
+        ev.y.push_back(e.mean[t]);
+        ev.y_low.push_back(e.mean[t] - e.spread[t]);
+        ev.y_high.push_back(e.mean[t] + e.spread[t]);
+      }
+      gp.style = plot::Series::Style::line;
+      gp.colour = 3;
+      gp.label = "surrogate through the best point";
+      lo.style = hi.style = plot::Series::Style::dashed;
+      lo.colour = hi.colour = 7;
+      lo.label = "surrogate +/- sd";
+      for (int s = 0; s <= 100; ++s) {
+        Eigen::VectorXd u = ub;
+        u[k] = s / 100.0;
+        const Prediction pr = L.gps[t].predict(u);
+        const double x = p.lower + u[k] * (p.upper - p.lower);
+        gp.x.push_back(x), gp.y.push_back(pr.mean);
+        lo.x.push_back(x), lo.y.push_back(pr.mean - pr.sd);
+        hi.x.push_back(x), hi.y.push_back(pr.mean + pr.sd);
+      }
+      f.series = {ev, gp, lo, hi};
+      plot::write_png(dir / fmt::format("{}{}_vs_parameter{}.png", L.targets[t].quantity, t, k), f);
+    }
+  if (L.d != 2) return;
+  plot::Map m;
+  m.title = "surrogate misfit (log10), evaluated points";
+  m.x_label = L.c.parameters[0].path;
+  m.y_label = L.c.parameters[1].path;
+  m.value_label = "log10 predicted misfit";
+  m.x0 = L.c.parameters[0].lower, m.x1 = L.c.parameters[0].upper;
+  m.y0 = L.c.parameters[1].lower, m.y1 = L.c.parameters[1].upper;
+  constexpr int kGrid = 60;
+  m.z.assign(kGrid, std::vector<double>(kGrid));
+  for (int i = 0; i < kGrid; ++i)
+    for (int j = 0; j < kGrid; ++j)
+      m.z[i][j] = std::log10(std::max(1e-6, L.predicted_misfit(Eigen::Vector2d((i + 0.5) / kGrid, (j + 0.5) / kGrid))));
+  for (const auto& e : r.history) m.px.push_back(e.x[0]), m.py.push_back(e.x[1]);
+  plot::write_png(dir / "misfit_map.png", m);
+}
+
 }  // namespace
 
 CalibrationResult calibrate(const CalibrationConfig& c, const Evaluator& evaluate, const CalibrationOptions& o) {
@@ -391,7 +467,10 @@ CalibrationResult calibrate(const CalibrationConfig& c, const Evaluator& evaluat
       }
     }
   }
-  if (o.out_dir) write_file_atomic(*o.out_dir / "calibration.json", to_json(r, c).dump(2) + "\n");
+  if (o.out_dir) {
+    write_file_atomic(*o.out_dir / "calibration.json", to_json(r, c).dump(2) + "\n");
+    write_plots(L, r, *o.out_dir);
+  }
   return r;
 }
 

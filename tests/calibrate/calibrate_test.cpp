@@ -199,6 +199,12 @@ TEST(Calibrate, JobsDoNotChangeTheHistory) {
   calibrate(c, fake_evaluator(), {.out_dir = dir / "one", .jobs = 1, .progress = false});
   calibrate(c, fake_evaluator(), {.out_dir = dir / "three", .jobs = 3, .progress = false});
   EXPECT_EQ(history_without_times(dir / "one" / "history.jsonl"), history_without_times(dir / "three" / "history.jsonl"));
+  // The plots beside the result: PNG files (their signature), one per target and parameter.
+  for (const char* png : {"objective.png", "misfit_map.png", "angle_of_repose0_vs_parameter0.png",
+                          "bulk_density1_vs_parameter1.png"}) {
+    const std::string head = test::read_text(dir / "one" / png).substr(0, 8);
+    EXPECT_EQ(head, std::string("\x89PNG\r\n\x1a\n", 8)) << png;
+  }
 }
 
 TEST(Calibrate, OneTargetTwoParametersIsFlaggedNotIdentifiable) {

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# A calibration under `mpirun -np 3` (rank 0 drives, two ranks evaluate) gives the same
+# history as `--jobs 1` on one process. Usage: mpi_history.sh POWDERBENCH (an MPI build).
+set -euo pipefail
+PB=$1
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+cat > "$dir/drop.yaml" <<'YAML'
+materials:
+  glass: {density: 2500, shear_modulus: 1.0e7, poisson: 0.25}
+  perspex: {density: 1190, shear_modulus: 1.0e8, poisson: 0.25}
+interactions:
+  - {pair: [glass, glass], restitution: 0.5, friction: 0.5}
+  - {pair: [glass, perspex], restitution: 0.5, friction: 0.3}
+shapes:
+  bead: {sphere: 1.0e-3}
+time_step: {rayleigh_fraction: 0.1}
+drop: {shape: bead, material: glass, plate_material: perspex, height: 0.01}
+YAML
+cat > "$dir/cal.yaml" <<'YAML'
+calibrate:
+  experiments:
+    - {test: drop, config: drop.yaml, targets: [{quantity: restitution, value: 0.62, sigma: 0.002}]}
+  parameters:
+    - {path: "interactions[glass,perspex].restitution", bounds: [0.2, 0.9], start: 0.3}
+  method: {strategy: surrogate, initial_design: 4, max_evaluations: 8}
+  stop: {within_sigma: 0.01}
+YAML
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+"$PB" -q calibrate "$dir/cal.yaml" --jobs 1 -o "$dir/one"
+mpirun --oversubscribe -np 3 "$PB" -q calibrate "$dir/cal.yaml" -o "$dir/mpi"
+python3 - "$dir/one/history.jsonl" "$dir/mpi/history.jsonl" <<'PY'
+import json, sys
+def load(p):
+    out = []
+    for line in open(p):
+        j = json.loads(line)
+        j.pop("wall_seconds"); j.pop("run_folder")
+        out.append(j)
+    return out
+a, b = load(sys.argv[1]), load(sys.argv[2])
+assert len(a) == 8, f"{len(a)} evaluations, expected 8"
+assert a == b, "the mpirun history differs from --jobs 1"
+print(f"mpi history: {len(a)} evaluations, identical to --jobs 1")
+PY
