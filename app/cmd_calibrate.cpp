@@ -25,6 +25,17 @@ void add_calibrate_command(CLI::App& app, Action& action) {
                                               "strategy surrogate (Latin hypercube, Gaussian processes, NLopt) or direct "
                                               "(an NLopt algorithm); config keys: docs/calibration.md");
   cmd->add_option("config", a->config, "Calibration config (a 'calibrate:' section)");
+  std::string choices =
+      "\nConfig choices (docs/calibration.md):\n  method.strategy: surrogate (default), direct\n"
+      "  method.algorithm: LN_BOBYQA (default), LN_COBYLA, LN_SBPLX, LN_NELDERMEAD, GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, "
+      "G_MLSL_LDS (with method.local_algorithm)\n  targets[].quantity, by test:\n";
+  for (const char* test : {"heap", "pack", "drop", "discharge"}) {
+    std::string q;
+    for (const auto& info : calibrate::quantities_of(test)) q += (q.empty() ? "" : ", ") + info.name + " [" + info.unit + "]";
+    choices += fmt::format("    {}: {}\n", test, q);
+  }
+  choices += "  parameters[].path: any ParameterSet key path (see `powderbench heap --help`, --set)\n";
+  cmd->footer(choices);
   cmd->add_option("-o,--out", a->out, "Output folder: history.jsonl, calibration.json, runs/ (default: <config stem>_calibration)");
   cmd->add_flag("--resume", a->resume, "Reuse the evaluations in the output folder's history.jsonl (and an interrupted "
                                        "run's checkpoint); the final history equals an uninterrupted one");
