@@ -55,6 +55,11 @@ endfunction()
 pb_test_suite(pb_lab_tests SOURCES lab/lab_api_test.cpp lab/parameter_set_test.cpp lab/config_node_test.cpp LIBS pb_lab pb_dem)
 pb_test_suite(pb_calibrate_tests SOURCES calibrate/calibrate_test.cpp calibrate/calibrate_dem_test.cpp LIBS pb_calibrate pb_lab)
 
+# kill -9 at three moments and --resume: the uninterrupted history.
+add_test(NAME CalibrateCli.KillNineAndResumeGiveTheSameHistory
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/kill_resume.sh $<TARGET_FILE:powderbench>)
+set_tests_properties(CalibrateCli.KillNineAndResumeGiveTheSameHistory PROPERTIES TIMEOUT 600)
+
 # The MPI farm (a -DPB_WITH_MPI=ON build only): mpirun -np 3 gives the --jobs 1 history.
 if(PB_WITH_MPI)
   add_test(NAME CalibrateMpi.SameHistoryAsOneProcess

@@ -131,26 +131,30 @@ HeapResult run_heap(const Scenario& scenario, const HeapSetup& h, const RunContr
   SettleTracker settle{h.settle};
   OutletCounter outlet(h.funnel.outlet_height);
   double t_empty = -1;
+  bool finished = false;  // settled: a resumed finished run only measures again
   // Checkpoint: the engine's state plus what the measurement has gathered so far.
   const Checkpointing ck = lab_checkpoints(sim, rc, "heap", [&] {
     nlohmann::json st = outlet.to_json();
     st["t_empty"] = t_empty;
     st["settle_since"] = settle.since;
+    st["finished"] = finished;
     return st;
   });
   if (rc.resume) {
     const auto st = resume_lab_run(sim, rc, "heap");
     t_empty = st.at("t_empty").get<double>();
     settle.since = st.at("settle_since").get<double>();
+    finished = st.value("finished", false);
     outlet.from_json(st);
   }
   HeapResult r;
-  r.settled = run_checked(sim, h.check_every, h.max_time, rc, "heap", [&] {
+  r.settled = finished || run_checked(sim, h.check_every, h.max_time, rc, "heap", [&] {
     const long in_funnel = outlet.update(sim);
     const bool fed = sim.factories_done();
     if (fed && in_funnel == 0 && t_empty < 0) t_empty = sim.time();
     return settle.update(sim.time(), rms_speed(sim), fed && in_funnel == 0);
   }, ck);
+  finished = r.settled;
   ck.save_now();
   if (!r.settled) log::warn("heap: stopped at max_time {} s before the heap settled", h.max_time);
 

@@ -66,11 +66,19 @@ PackResult run_pack(const Scenario& scenario, const PackSetup& p, const RunContr
   const ThreadScope threads(rc.threads);
   Simulation sim(pack_scenario(scenario, p));
   SettleTracker settle{p.settle};
-  const Checkpointing ck = lab_checkpoints(sim, rc, "pack", [&] { return nlohmann::json{{"settle_since", settle.since}}; });
-  if (rc.resume) settle.since = resume_lab_run(sim, rc, "pack").at("settle_since").get<double>();
+  bool finished = false;  // settled: a resumed finished run only measures again
+  const Checkpointing ck = lab_checkpoints(sim, rc, "pack", [&] {
+    return nlohmann::json{{"settle_since", settle.since}, {"finished", finished}};
+  });
+  if (rc.resume) {
+    const auto st = resume_lab_run(sim, rc, "pack");
+    settle.since = st.at("settle_since").get<double>();
+    finished = st.value("finished", false);
+  }
   PackResult r;
-  r.settled = run_checked(sim, p.check_every, p.max_time, rc, "pack",
+  r.settled = finished || run_checked(sim, p.check_every, p.max_time, rc, "pack",
                           [&] { return settle.update(sim.time(), rms_speed(sim), sim.factories_done()); }, ck);
+  finished = r.settled;
   ck.save_now();
   if (!r.settled) log::warn("pack: stopped at max_time {} s before the bed settled", p.max_time);
 

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# `kill -9` a calibration at several moments (mid-run too: the heap runs checkpoint in their
+# run folders), `--resume` it, and compare with an uninterrupted one: the same history.
+# Usage: kill_resume.sh POWDERBENCH
+set -euo pipefail
+PB=$1
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+cat > "$dir/heap.yaml" <<'YAML'
+materials:
+  glass: {density: 2500, shear_modulus: 1.0e7, poisson: 0.25}
+  perspex: {density: 1190, shear_modulus: 1.0e8, poisson: 0.25}
+interactions:
+  - {pair: [glass, glass], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}
+  - {pair: [glass, perspex], restitution: 0.5, friction: 0.3, rolling_friction: 0.1}
+shapes:
+  bead: {sphere: 1.0e-3}
+seed: 5
+heap:
+  box: {width: 0.05, depth: 0.016, height: 0.04, material: perspex}
+  funnel: {top_diameter: 0.035, outlet_diameter: 0.013, stem_length: 0.004, outlet_height: 0.03}
+  feed: [{shape: bead, material: glass, mass_rate: 0.05, total_mass: 0.002}]
+  settle: {speed: 0.01, time: 0.05}
+  max_time: 2.5
+YAML
+cat > "$dir/cal.yaml" <<'YAML'
+calibrate:
+  experiments:
+    - test: heap
+      config: heap.yaml
+      targets: [{quantity: angle_of_repose, value: 14, sigma: 1.0}]
+  parameters:
+    - {path: "interactions[glass,glass].rolling_friction", bounds: [0.01, 0.3], start: 0.05}
+  method: {strategy: surrogate, initial_design: 3, max_evaluations: 5}
+  stop: {within_sigma: 0.001}
+YAML
+"$PB" -q calibrate "$dir/cal.yaml" --threads 1 -o "$dir/whole"
+for delay in 0.7 1.9 3.1; do
+  out="$dir/killed_$delay"
+  "$PB" -q calibrate "$dir/cal.yaml" --threads 1 -o "$out" &
+  pid=$!
+  sleep "$delay"
+  kill -9 "$pid" 2>/dev/null || true
+  wait "$pid" 2>/dev/null || true
+  "$PB" -q calibrate "$dir/cal.yaml" --threads 1 --resume -o "$out"
+done
+python3 - "$dir" <<'PY'
+import json, sys, glob, os
+def load(p):
+    out = []
+    for line in open(p):
+        j = json.loads(line)
+        j.pop("wall_seconds"); j.pop("run_folder")
+        out.append(j)
+    return out
+d = sys.argv[1]
+whole = load(os.path.join(d, "whole", "history.jsonl"))
+assert len(whole) == 5, f"{len(whole)} evaluations, expected 5"
+for k in sorted(glob.glob(os.path.join(d, "killed_*"))):
+    assert load(os.path.join(k, "history.jsonl")) == whole, f"{k}: the resumed history differs"
+print(f"kill -9 and --resume: {len(whole)} evaluations, identical to the uninterrupted history at 3 kill times")
+PY
