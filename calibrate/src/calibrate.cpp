@@ -17,6 +17,7 @@
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
 #include "pb/core/plot.hpp"
+#include "pb/core/statistics.hpp"
 
 namespace pb::calibrate {
 namespace {
@@ -70,12 +71,19 @@ struct Loop {
     return u;
   }
 
-  bool meets_stop(const Evaluation& e) const {
-    if (!e.ok) return false;
+  /// Σ ((value − target)/σ)² over the targets, for measured or predicted values.
+  double misfit(const std::vector<double>& values) const {
+    double m = 0;
+    for (std::size_t t = 0; t < targets.size(); ++t) m += std::pow((values[t] - targets[t].value) / targets[t].sigma, 2);
+    return m;
+  }
+  /// Every value within the stop band (within_sigma σ of its target).
+  bool in_band(const std::vector<double>& values) const {
     for (std::size_t t = 0; t < targets.size(); ++t)
-      if (std::abs(e.mean[t] - targets[t].value) > c.within_sigma * targets[t].sigma) return false;
+      if (std::abs(values[t] - targets[t].value) > c.within_sigma * targets[t].sigma) return false;
     return true;
   }
+  bool meets_stop(const Evaluation& e) const { return e.ok && in_band(e.mean); }
   bool converged() const {
     for (const auto& e : history)
       if (meets_stop(e)) return true;
@@ -104,17 +112,13 @@ struct Loop {
       return e;
     }
     if (m.values.size() != targets.size()) throw Error("calibrate: the evaluator returned the wrong number of quantities");
-    for (std::size_t t = 0; t < targets.size(); ++t) {
-      const auto& v = m.values[t];
-      double mean = 0, var = 0;
-      for (double y : v) mean += y;
-      mean /= v.size();
-      for (double y : v) var += (y - mean) * (y - mean);
+    for (const auto& v : m.values) {
+      const MeanSd s = mean_sd(v);
       e.values.push_back(v);
-      e.mean.push_back(mean);
-      e.spread.push_back(std::sqrt(var / v.size()));
-      e.objective += std::pow((mean - targets[t].value) / targets[t].sigma, 2);  // Σ ((sim − target)/σ)²
+      e.mean.push_back(s.mean);
+      e.spread.push_back(s.sd);
     }
+    e.objective = misfit(e.mean);
     return e;
   }
 
@@ -250,10 +254,11 @@ struct Loop {
     return a - 1e-3 * unc;
   }
 
-  double predicted_misfit(const Eigen::VectorXd& u) const {
-    double m = 0;
-    for (std::size_t t = 0; t < targets.size(); ++t) m += std::pow((gps[t].predict(u).mean - targets[t].value) / targets[t].sigma, 2);
-    return m;
+  /// The surrogates' mean prediction of every target at u.
+  std::vector<double> predicted(const Eigen::VectorXd& u) const {
+    std::vector<double> v;
+    for (const auto& gp : gps) v.push_back(gp.predict(u).mean);
+    return v;
   }
 
   Eigen::VectorXd propose(int index) {
@@ -324,16 +329,11 @@ struct Loop {
 /// the stop band (the projection of that region, sampled densely; the best point included),
 /// so parameters that trade off against each other show their whole trade-off.
 std::vector<ParameterRange> parameter_ranges(const Loop& L, const Eigen::VectorXd& best) {
-  auto inside = [&](const Eigen::VectorXd& v) {
-    for (std::size_t t = 0; t < L.targets.size(); ++t)
-      if (std::abs(L.gps[t].predict(v).mean - L.targets[t].value) > L.c.within_sigma * L.targets[t].sigma) return false;
-    return true;
-  };
   std::vector<ParameterRange> r;
   const std::vector<double> x0 = L.to_x(best);
   for (int k = 0; k < L.d; ++k) r.push_back({x0[k], x0[k]});
   for (const auto& v : latin_hypercube(4000, L.d, L.c.seed * 15485863 + 1)) {
-    if (!inside(v)) continue;
+    if (!L.in_band(L.predicted(v))) continue;
     const std::vector<double> x = L.to_x(v);
     for (int k = 0; k < L.d; ++k) r[k].lower = std::min(r[k].lower, x[k]), r[k].upper = std::max(r[k].upper, x[k]);
   }
@@ -410,7 +410,7 @@ void write_plots(const Loop& L, const CalibrationResult& r, const std::filesyste
   m.z.assign(kGrid, std::vector<double>(kGrid));
   for (int i = 0; i < kGrid; ++i)
     for (int j = 0; j < kGrid; ++j)
-      m.z[i][j] = std::log10(std::max(1e-6, L.predicted_misfit(Eigen::Vector2d((i + 0.5) / kGrid, (j + 0.5) / kGrid))));
+      m.z[i][j] = std::log10(std::max(1e-6, L.misfit(L.predicted(Eigen::Vector2d((i + 0.5) / kGrid, (j + 0.5) / kGrid)))));
   for (const auto& e : r.history) m.px.push_back(e.x[0]), m.py.push_back(e.x[1]);
   plot::write_png(dir / "misfit_map.png", m);
 }
@@ -501,8 +501,7 @@ nlohmann::json to_json(const CalibrationResult& r, const CalibrationConfig& c) {
                             {"verified", b.mean[t]},
                             {"spread", b.spread[t]},
                             {"within_sigma", std::abs(b.mean[t] - tg.value) / tg.sigma}};
-      for (const auto& q : quantities_of(c.experiments[x].test))
-        if (q.name == tg.quantity) row["unit"] = q.unit;
+      if (const QuantityInfo* q = quantity_info(c.experiments[x].test, tg.quantity)) row["unit"] = q->unit;
       if (t < r.prediction.size()) {
         row["predicted"] = r.prediction[t].mean;
         row["predicted_sd"] = r.prediction[t].sd;

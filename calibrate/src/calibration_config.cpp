@@ -31,6 +31,12 @@ const std::vector<QuantityInfo>& quantities_of(const std::string& test) {
   return it == table.end() ? none : it->second;
 }
 
+const QuantityInfo* quantity_info(const std::string& test, const std::string& name) {
+  for (const auto& q : quantities_of(test))
+    if (q.name == name) return &q;
+  return nullptr;
+}
+
 namespace {
 
 bool known_algorithm(const std::string& name) {
@@ -62,10 +68,11 @@ CalibrationConfig read_calibration_config(const std::filesystem::path& path) {
     for (const auto& t : targets) {
       t.allow({"quantity", "value", "sigma"});
       Target tg{t.text("quantity"), t.number("value"), t.number("sigma")};
-      bool known = false;
-      std::string list;
-      for (const auto& q : quantities_of(x.test)) known = known || q.name == tg.quantity, list += (list.empty() ? "" : ", ") + q.name;
-      if (!known) t.fail("quantity", fmt::format("the {} test has no quantity '{}' ({})", x.test, tg.quantity, list));
+      if (!quantity_info(x.test, tg.quantity)) {
+        std::string list;
+        for (const auto& q : quantities_of(x.test)) list += (list.empty() ? "" : ", ") + q.name;
+        t.fail("quantity", fmt::format("the {} test has no quantity '{}' ({})", x.test, tg.quantity, list));
+      }
       if (!(tg.sigma > 0)) t.fail("sigma", fmt::format("must be > 0 (got {})", tg.sigma));
       x.targets.push_back(tg);
     }

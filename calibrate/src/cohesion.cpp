@@ -6,10 +6,6 @@ namespace pb::calibrate {
 
 double effective_radius(double r1, double r2) { return r1 * r2 / (r1 + r2); }  // eq. 3.9
 
-double effective_modulus(double E1, double nu1, double E2, double nu2) {
-  return 1.0 / ((1 - nu1 * nu1) / E1 + (1 - nu2 * nu2) / E2);
-}
-
 double cohesion_number(double gamma, double E_star, double R_star, double density, double g) {
   return std::cbrt(std::pow(gamma, 5) / (E_star * E_star * std::pow(R_star, 8))) / (density * g);  // eq. 3.32
 }

@@ -12,6 +12,15 @@
 
 namespace pb::calibrate {
 
+namespace {
+
+/// A target's key in the history: "heap[0].angle_of_repose".
+std::string target_key(const CalibrationConfig& c, std::size_t experiment, const Target& tg) {
+  return fmt::format("{}[{}].{}", c.experiments[experiment].test, experiment, tg.quantity);
+}
+
+}  // namespace
+
 std::vector<unsigned long> evaluation_seeds(const CalibrationConfig& c, int index) {
   std::vector<unsigned long> s;
   for (int r = 0; r < c.replicates; ++r) s.push_back(c.seed + 1000ul * static_cast<unsigned long>(index) + r);
@@ -24,7 +33,7 @@ nlohmann::json to_json(const Evaluation& e, const CalibrationConfig& c) {
   std::size_t t = 0;
   for (std::size_t x = 0; x < c.experiments.size(); ++x)
     for (const auto& tg : c.experiments[x].targets) {
-      const std::string key = fmt::format("{}[{}].{}", c.experiments[x].test, x, tg.quantity);
+      const std::string key = target_key(c, x, tg);
       if (e.ok) quantities[key] = {{"mean", e.mean[t]}, {"spread", e.spread[t]}, {"replicates", e.values[t]}};
       ++t;
     }
@@ -52,7 +61,7 @@ Evaluation evaluation_from_json(const nlohmann::json& j, const CalibrationConfig
     e.objective = j.at("objective").get<double>();
     for (std::size_t x = 0; x < c.experiments.size(); ++x)
       for (const auto& tg : c.experiments[x].targets) {
-        const auto& q = j.at("quantities").at(fmt::format("{}[{}].{}", c.experiments[x].test, x, tg.quantity));
+        const auto& q = j.at("quantities").at(target_key(c, x, tg));
         e.values.push_back(q.at("replicates").get<std::vector<double>>());
         e.mean.push_back(q.at("mean").get<double>());
         e.spread.push_back(q.at("spread").get<double>());
@@ -63,7 +72,11 @@ Evaluation evaluation_from_json(const nlohmann::json& j, const CalibrationConfig
 
 Evaluator lab_evaluator(const CalibrationConfig& c, std::optional<std::filesystem::path> runs_dir, int threads) {
   auto configs = std::make_shared<std::vector<lab::LabConfig>>();
-  for (const auto& x : c.experiments) configs->push_back(lab::load_lab_config(x.config, x.test));
+  for (const auto& x : c.experiments) {
+    for (const auto& tg : x.targets)
+      if (!quantity_info(x.test, tg.quantity)) throw Error(fmt::format("calibrate: the {} test has no quantity '{}'", x.test, tg.quantity));
+    configs->push_back(lab::load_lab_config(x.config, x.test));
+  }
   return [c, configs, runs_dir, threads](const std::vector<double>& x, int index, const std::vector<unsigned long>& seeds) {
     Measurement m;
     std::size_t targets = 0;
@@ -85,7 +98,17 @@ Evaluator lab_evaluator(const CalibrationConfig& c, std::optional<std::filesyste
         }
         nlohmann::json rep;
         try {
-          rep = lab::run_lab((*configs)[e], p, rc);
+          try {
+            rep = lab::run_lab((*configs)[e], p, rc);
+          } catch (const lab::Cancelled&) {
+            throw;
+          } catch (const std::exception&) {
+            // A kill between writing checkpoint.bin and its state leaves the two at different
+            // times: run the point again from its start (the same seed gives the same run).
+            if (!rc.resume) throw;
+            rc.resume = false;
+            rep = lab::run_lab((*configs)[e], p, rc);
+          }
         } catch (const lab::Cancelled&) {
           throw;
         } catch (const std::exception& err) {
@@ -101,10 +124,7 @@ Evaluator lab_evaluator(const CalibrationConfig& c, std::optional<std::filesyste
           return m;
         }
         for (const auto& tg : ex.targets) {
-          std::string pointer;
-          for (const auto& q : quantities_of(ex.test))
-            if (q.name == tg.quantity) pointer = q.pointer;
-          const auto ptr = nlohmann::json::json_pointer(pointer);
+          const auto ptr = nlohmann::json::json_pointer(quantity_info(ex.test, tg.quantity)->pointer);
           if (!rep.contains(ptr) || !rep[ptr].is_number() || !std::isfinite(rep[ptr].get<double>())) {
             m.failure = fmt::format("{}[{}] seed {}: no {} measured (no heap formed?)", ex.test, e, seeds[r], tg.quantity);
             return m;

@@ -109,10 +109,7 @@ DischargeResult run_discharge(const Scenario& scenario, const DischargeSetup& d,
   r.mean_mass_flow_rate = r.last_out > r.first_out && r.first_out >= 0 ? r.discharged_mass / r.discharge_time : 0.0;
   r.funnel = d.funnel;
   r.run = run_summary(sim);
-  if (rc.out_dir) {
-    write_final_state(*rc.out_dir, sim);
-    write_report(*rc.out_dir, "discharge", to_json(r));
-  }
+  if (rc.out_dir) write_final_state(*rc.out_dir, sim);
   log::info("discharge: {:.2f} g in {:.3f} s, steady rate {:.2f} g/s{}", r.discharged_mass * 1e3, r.discharge_time,
             r.mass_flow_rate * 1e3, r.jammed ? " (JAMMED)" : "");
   return r;

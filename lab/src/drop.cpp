@@ -91,10 +91,7 @@ DropResult run_drop(const Scenario& scenario, const DropSetup& d, const RunContr
   r.restitution_from_height = std::sqrt(std::max(0.0, z_apex - z_contact) / std::max(1e-30, z_start - z_contact));
   if (t_release >= 0) r.contact_time = t_release - t_contact;
   r.run = run_summary(sim);
-  if (rc.out_dir) {
-    write_final_state(*rc.out_dir, sim);
-    write_report(*rc.out_dir, "drop", to_json(r));
-  }
+  if (rc.out_dir) write_final_state(*rc.out_dir, sim);
   log::info("drop: impact {:.3f} m/s, rebound {:.3f} m/s, restitution {:.4f}", r.impact_velocity, v_out, r.restitution);
   return r;
 }

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <map>
 
 #include "lab_common.hpp"
 #include "pb/core/atomic_file.hpp"
@@ -66,9 +67,9 @@ Scenario heap_scenario(Scenario sc, const HeapSetup& h) {
   return sc;
 }
 
-/// Outlet mass fraction per material in bins of `bin` seconds.
+/// Outlet mass fraction per material in bins of `bin` seconds, for the materials in the heap.
 OutletSeries outlet_series(const std::vector<Passage>& passages, double bin, const dem::MaterialTable& mats,
-                           const std::vector<double>& mass_by_material) {
+                           const std::map<std::string, double>& mass_by_material) {
   OutletSeries o;
   o.bin_seconds = bin;
   if (passages.empty()) return o;
@@ -83,8 +84,9 @@ OutletSeries outlet_series(const std::vector<Passage>& passages, double bin, con
   }
   for (std::size_t k = 0; k < nb; ++k) o.time.push_back(t0 + (k + 0.5) * bin);
   for (std::size_t i = 0; i < m.size(); ++i) {
-    if (mass_by_material[i] == 0) continue;
-    auto& f = o.fraction[mats.material(static_cast<int>(i)).name];
+    const std::string& name = mats.material(static_cast<int>(i)).name;
+    if (!mass_by_material.count(name)) continue;
+    auto& f = o.fraction[name];
     for (std::size_t k = 0; k < nb; ++k) f.push_back(o.mass[k] > 0 ? m[i][k] / o.mass[k] : 0.0);
   }
   return o;
@@ -119,7 +121,6 @@ void write_heap_files(const std::filesystem::path& dir, const Simulation& sim, c
   write_file_atomic(dir / "profile.csv", prof);
   if (h.funnel_on) write_stl_binary(dir / "funnel.stl", funnel_mesh(h.funnel), 1.0);
   write_stl_binary(dir / "box.stl", open_box_mesh(h.box), 1.0);
-  write_report(dir, "heap", to_json(r));
 }
 
 }  // namespace
@@ -164,9 +165,7 @@ HeapResult run_heap(const Scenario& scenario, const HeapSetup& h, const RunContr
   r.box = h.box;
   r.funnel = h.funnel;
   measure_heap(sim, h, column, r);
-  std::vector<double> by_material(sim.scenario().materials.size(), 0.0);
-  for (const auto& [name, m] : r.mass_by_material) by_material[sim.scenario().materials.index(name, "heap")] = m;
-  r.outlet = outlet_series(outlet.passages(), h.outlet_bin, sim.scenario().materials, by_material);
+  r.outlet = outlet_series(outlet.passages(), h.outlet_bin, sim.scenario().materials, r.mass_by_material);
   if (!outlet.passages().empty()) r.first_out = outlet.passages().front().t;
   if (t_empty >= 0) r.funnel_empty = t_empty;
   if (r.first_out && r.funnel_empty) r.discharge_time = *r.funnel_empty - *r.first_out;

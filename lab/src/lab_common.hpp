@@ -108,8 +108,6 @@ void write_final_state(const std::filesystem::path& dir, const Simulation& sim, 
 nlohmann::json slope_json(const SlopeMeasurement& s);
 /// The funnel's dimensions as JSON.
 nlohmann::json funnel_json(const FunnelSpec& f);
-/// Writes `report` to dir/<kind>.json atomically.
-void write_report(const std::filesystem::path& dir, const std::string& kind, const nlohmann::json& report);
 /// null for an absent value.
 nlohmann::json optional_json(const std::optional<double>& v);
 

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "lab_common.hpp"
-#include "pb/core/atomic_file.hpp"
 #include "pb/dem/run.hpp"
 
 namespace pb::lab {
@@ -54,10 +53,6 @@ nlohmann::json slope_json(const SlopeMeasurement& s) {
 nlohmann::json funnel_json(const FunnelSpec& f) {
   return {{"top_diameter", f.top_diameter}, {"outlet_diameter", f.outlet_diameter}, {"half_angle_deg", f.half_angle_deg},
           {"stem_length", f.stem_length}, {"outlet_height", f.outlet_height}};
-}
-
-void write_report(const std::filesystem::path& dir, const std::string& kind, const nlohmann::json& report) {
-  write_file_atomic(dir / (kind + ".json"), report.dump(2) + "\n");
 }
 
 nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }

@@ -3,12 +3,12 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
 #include <map>
 
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
+#include "pb/core/statistics.hpp"
 #include "pb/lab/discharge.hpp"
 #include "pb/lab/drop.hpp"
 #include "pb/lab/heap.hpp"
@@ -93,13 +93,9 @@ nlohmann::json summarise_replicates(const std::vector<nlohmann::json>& runs) {
   nlohmann::json mean = nlohmann::json::object(), stdev = nlohmann::json::object();
   for (const auto& [k, v] : values) {
     if (v.size() != runs.size()) continue;  // present in every run only
-    double m = 0;
-    for (double x : v) m += x;
-    m /= v.size();
-    double s = 0;
-    for (double x : v) s += (x - m) * (x - m);
-    mean[k] = m;
-    stdev[k] = std::sqrt(s / v.size());
+    const MeanSd s = mean_sd(v);
+    mean[k] = s.mean;
+    stdev[k] = s.sd;
   }
   return {{"replicates", runs.size()}, {"mean", mean}, {"std", stdev}};
 }
@@ -108,11 +104,8 @@ nlohmann::json run_lab_replicates(const LabConfig& config, const ParameterSet& p
                                   const RunControl& rc) {
   if (replicates < 1) throw Error("--replicates: must be at least 1");
   if (replicates == 1) return run_lab(config, params, rc);
-  const unsigned long seed0 = [&] {
-    dem::Scenario s = config.scenario;
-    params.apply(s);
-    return s.seed;
-  }();
+  const ParameterValue* seed = params.find("seed");  // set() checked it is an integer >= 0
+  const unsigned long seed0 = seed ? static_cast<unsigned long>(std::get<double>(*seed)) : config.scenario.seed;
   std::vector<nlohmann::json> runs;
   for (int k = 0; k < replicates; ++k) {
     ParameterSet p = params;

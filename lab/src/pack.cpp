@@ -102,10 +102,7 @@ PackResult run_pack(const Scenario& scenario, const PackSetup& p, const RunContr
   r.bulk_density_total = all.mass / filled;
   r.solid_fraction_total = all.solid_volume / filled;
   r.run = run_summary(sim);
-  if (rc.out_dir) {
-    write_final_state(*rc.out_dir, sim);
-    write_report(*rc.out_dir, "pack", to_json(r));
-  }
+  if (rc.out_dir) write_final_state(*rc.out_dir, sim);
   log::info("pack: bulk density {:.1f} kg/m³ in the core (solid fraction {:.4f}), {:.1f} kg/m³ overall, fill {:.1f} mm",
             r.core.bulk_density, r.core.solid_fraction, r.bulk_density_total, r.fill_height * 1e3);
   return r;

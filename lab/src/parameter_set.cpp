@@ -37,12 +37,7 @@ void apply_interaction(const Parameter& p, const std::smatch& m, dem::Scenario& 
   auto& mats = s.materials;
   const std::string a = m[1], b = m[2].matched ? std::string(m[2]) : std::string("*"), field = m[3];
   const double v = number_of(p);
-  auto pick = [&](const std::string& name) {
-    if (name == "*") return -1;
-    for (std::size_t i = 0; i < mats.size(); ++i)
-      if (mats.material(static_cast<int>(i)).name == name) return static_cast<int>(i);
-    bad(p.path, fmt::format("unknown material '{}'", name));
-  };
+  auto pick = [&](const std::string& name) { return name == "*" ? -1 : mats.index(name, p.path); };
   const int ia = pick(a), ib = pick(b);
   int changed = 0;
   for (int i = 0; i < static_cast<int>(mats.size()); ++i)
@@ -113,6 +108,12 @@ ParameterSet& ParameterSet::set(const std::string& path, ParameterValue value) {
     }
   params_.push_back({path, std::move(value)});
   return *this;
+}
+
+const ParameterValue* ParameterSet::find(const std::string& path) const {
+  for (const auto& p : params_)
+    if (p.path == path) return &p.value;
+  return nullptr;
 }
 
 void ParameterSet::apply(dem::Scenario& s) const {

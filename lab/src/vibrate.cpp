@@ -66,10 +66,7 @@ VibrateResult run_vibrate(const Scenario& scenario, const VibrateSetup& v, const
   while (next < v.snapshots.size()) snapshot();
   r.lost = sim.stats().lost;
   r.run = run_summary(sim);
-  if (rc.out_dir) {
-    write_final_state(*rc.out_dir, sim);
-    write_report(*rc.out_dir, "vibrate", to_json(r));
-  }
+  if (rc.out_dir) write_final_state(*rc.out_dir, sim);
   log::info("vibrate: {:.2f} s at {} mm / {} Hz, {} snapshots, {} particles lost", v.duration, v.motion.amplitude * 1e3,
             v.motion.frequency, r.snapshots.size(), r.lost);
   return r;

@@ -6,15 +6,7 @@ set -euo pipefail
 PB=$1
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-cat > "$dir/heap.yaml" <<'YAML'
-materials:
-  glass: {density: 2500, shear_modulus: 1.0e7, poisson: 0.25}
-  perspex: {density: 1190, shear_modulus: 1.0e8, poisson: 0.25}
-interactions:
-  - {pair: [glass, glass], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}
-  - {pair: [glass, perspex], restitution: 0.5, friction: 0.3, rolling_friction: 0.1}
-shapes:
-  bead: {sphere: 1.0e-3}
+{ cat "$(dirname "$0")/../support/beads_2mm.yaml"; cat <<'YAML'; } > "$dir/heap.yaml"
 seed: 5
 heap:
   box: {width: 0.05, depth: 0.016, height: 0.04, material: perspex}

@@ -5,15 +5,7 @@ set -euo pipefail
 PB=$1
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-cat > "$dir/drop.yaml" <<'YAML'
-materials:
-  glass: {density: 2500, shear_modulus: 1.0e7, poisson: 0.25}
-  perspex: {density: 1190, shear_modulus: 1.0e8, poisson: 0.25}
-interactions:
-  - {pair: [glass, glass], restitution: 0.5, friction: 0.5}
-  - {pair: [glass, perspex], restitution: 0.5, friction: 0.3}
-shapes:
-  bead: {sphere: 1.0e-3}
+{ cat "$(dirname "$0")/../support/beads_2mm.yaml"; cat <<'YAML'; } > "$dir/drop.yaml"
 time_step: {rayleigh_fraction: 0.1}
 drop: {shape: bead, material: glass, plate_material: perspex, height: 0.01}
 YAML

@@ -62,6 +62,8 @@ struct QuantityInfo {
   std::string name, pointer, unit;
 };
 const std::vector<QuantityInfo>& quantities_of(const std::string& test);
+/// Quantity `name` of `test`, or nullptr.
+const QuantityInfo* quantity_info(const std::string& test, const std::string& name);
 
 /// One evaluated parameter point.
 struct Evaluation {

@@ -1,12 +1,14 @@
 #pragma once
 /// The Cohesion number (thesis §3.1.5) and the surface-energy scalings that keep it constant
 /// (§5.4.2–5.4.3). SI units.
+#include "pb/dem/contact_law.hpp"
+
 namespace pb::calibrate {
 
 /// R* = R₁R₂/(R₁ + R₂) (thesis eq. 3.9).
 double effective_radius(double r1, double r2);
-/// E* = 1 / ((1 − ν₁²)/E₁ + (1 − ν₂²)/E₂).
-double effective_modulus(double E1, double nu1, double E2, double nu2);
+/// E* of two materials: the contact law's (pb/dem/contact_law.hpp, eq. 3.11).
+using dem::effective_modulus;
 
 /// Coh = (1/(ρg)) (Γ⁵/(E*² R*⁸))^{1/3} (eq. 3.32).
 double cohesion_number(double gamma, double E_star, double R_star, double density, double g = 9.81);

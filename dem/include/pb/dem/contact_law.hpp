@@ -32,11 +32,16 @@ struct PairLaw {
   double root_st_over_sn = 0.0;  ///< √(S_t/S_n) = √(4G*/E*), for the tangential damper
 };
 
+/// Effective modulus of a contact, 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ (thesis eq. 3.11).
+inline double effective_modulus(double E1, double nu1, double E2, double nu2) {
+  return 1.0 / ((1 - nu1 * nu1) / E1 + (1 - nu2 * nu2) / E2);
+}
+
 /// The pair law from two materials and their interaction (thesis eq. 3.11, 3.19).
 inline PairLaw make_pair_law(const Material& a, const Material& b, const Interaction& in) {
   PairLaw p;
   const double Ea = a.youngs_modulus(), Eb = b.youngs_modulus();
-  p.E_star = 1.0 / ((1 - a.poisson * a.poisson) / Ea + (1 - b.poisson * b.poisson) / Eb);
+  p.E_star = effective_modulus(Ea, a.poisson, Eb, b.poisson);
   p.G_star = 1.0 / (2 * (2 - a.poisson) * (1 + a.poisson) / Ea + 2 * (2 - b.poisson) * (1 + b.poisson) / Eb);
   p.beta = damping_beta(in.restitution);
   p.mu = in.friction;

@@ -21,7 +21,8 @@ const std::vector<std::string>& lab_test_names();
 void check_parameters(const LabConfig& config, const ParameterSet& params);
 
 /// One run: the test's report (to_json of its result) with "config" and "parameters" added.
-/// With an output folder the test writes its files there (created if needed).
+/// With an output folder (created if needed) the test writes its files there and run_lab the
+/// report, <test>.json.
 nlohmann::json run_lab(const LabConfig& config, const ParameterSet& params, const RunControl& rc = {});
 
 /// K runs with seeds seed + k (k = 0 … K−1; rep_k/ folders when writing) and the mean and

@@ -31,6 +31,8 @@ class ParameterSet {
   ParameterSet& set(const std::string& path, double value) { return set(path, ParameterValue(value)); }
   ParameterSet& set(const std::string& path, const char* file) { return set(path, ParameterValue(std::string(file))); }
   const std::vector<Parameter>& parameters() const { return params_; }
+  /// The value set for `path`, if any.
+  const ParameterValue* find(const std::string& path) const;
   bool empty() const { return params_.empty(); }
 
   /// Applies the scenario overrides (interactions, materials, shapes) to `s`.

@@ -25,8 +25,8 @@ struct Progress {
 };
 
 struct RunControl {
-  /// Output folder: the report, final state, profile and geometry go here. None: no file at
-  /// all (no checkpoints either).
+  /// Output folder: the final state, profile, geometry and checkpoints go here (run_lab adds
+  /// the report, <test>.json). None: no file at all.
   std::optional<std::filesystem::path> out_dir;
   int threads = 0;                                  ///< OpenMP threads for this run (0: default)
   std::function<void(const Progress&)> progress;   ///< none: silent
@@ -39,7 +39,6 @@ struct RunControl {
   /// Checked at every measurement check; when set, the run stops by throwing Cancelled.
   const std::atomic<bool>* cancel = nullptr;
 
-  bool writes() const { return out_dir.has_value(); }
 };
 
 /// Thrown by a run whose RunControl::cancel was set.
