@@ -5,6 +5,7 @@ add_library(pb_calibrate STATIC
   src/gaussian_process.cpp
   src/calibration_config.cpp
   src/evaluation.cpp
+  src/surface_energy_scaling.cpp
   src/calibrate.cpp)
 target_include_directories(pb_calibrate PUBLIC include PRIVATE src)
 target_link_libraries(pb_calibrate PUBLIC pb_lab pb_core Eigen3::Eigen nlohmann_json::nlohmann_json

@@ -481,6 +481,9 @@ nlohmann::json to_json(const CalibrationResult& r, const CalibrationConfig& c) {
                       {"evaluations", r.history.size()},
                       {"converged", r.converged},
                       {"warnings", r.warnings}};
+  for (std::size_t x = 0; x < c.experiments.size(); ++x)
+    if (!c.experiments[x].measured_youngs.empty())  // its surface energies are measured-scale (eq. 5.1)
+      j["measured_youngs_modulus_Pa"][std::to_string(x)] = c.experiments[x].measured_youngs;
   if (r.best < 0) return j;
   const Evaluation& b = r.history[r.best];
   nlohmann::json params = nlohmann::json::object();

@@ -58,7 +58,7 @@ CalibrationConfig read_calibration_config(const std::filesystem::path& path) {
   const auto experiments = c.list("experiments");
   if (experiments.empty()) c.fail("experiments", "give at least one {test, config, targets}");
   for (const auto& e : experiments) {
-    e.allow({"test", "config", "targets"});
+    e.allow({"test", "config", "targets", "measured_youngs_modulus"});
     Experiment x;
     x.test = e.text("test");
     if (quantities_of(x.test).empty()) e.fail("test", fmt::format("'{}' has no quantities to calibrate against (heap, pack, drop, discharge)", x.test));
@@ -75,6 +75,10 @@ CalibrationConfig read_calibration_config(const std::filesystem::path& path) {
       }
       if (!(tg.sigma > 0)) t.fail("sigma", fmt::format("must be > 0 (got {})", tg.sigma));
       x.targets.push_back(tg);
+    }
+    for (const auto& [name, v] : e.sub("measured_youngs_modulus").entries()) {
+      x.measured_youngs[name] = v.as_number();
+      if (!(x.measured_youngs[name] > 0)) e.fail("measured_youngs_modulus." + name, "must be > 0 Pa");
     }
     cfg.experiments.push_back(x);
   }
@@ -139,7 +143,9 @@ void check_calibration(const CalibrationConfig& c) {
   for (std::size_t e = 0; e < c.experiments.size(); ++e) {
     const auto& x = c.experiments[e];
     try {
-      lab::check_parameters(lab::load_lab_config(x.config, x.test), p);
+      const lab::LabConfig lc = lab::load_lab_config(x.config, x.test);
+      for (const auto& [name, E] : x.measured_youngs) lc.scenario.materials.index(name, "measured_youngs_modulus." + name);
+      lab::check_parameters(lc, simulation_parameters(x, lc.scenario, p));
     } catch (const Error& err) {
       throw Error(fmt::format("{}: calibrate.experiments[{}]: {}", c.file.string(), e, err.what()));
     }

@@ -76,6 +76,7 @@ Evaluator lab_evaluator(const CalibrationConfig& c, std::optional<std::filesyste
     for (const auto& tg : x.targets)
       if (!quantity_info(x.test, tg.quantity)) throw Error(fmt::format("calibrate: the {} test has no quantity '{}'", x.test, tg.quantity));
     configs->push_back(lab::load_lab_config(x.config, x.test));
+    for (const auto& [name, E] : x.measured_youngs) configs->back().scenario.materials.index(name, "measured_youngs_modulus." + name);
   }
   return [c, configs, runs_dir, threads](const std::vector<double>& x, int index, const std::vector<unsigned long>& seeds) {
     Measurement m;
@@ -99,7 +100,7 @@ Evaluator lab_evaluator(const CalibrationConfig& c, std::optional<std::filesyste
         nlohmann::json rep;
         try {
           try {
-            rep = lab::run_lab((*configs)[e], p, rc);
+            rep = lab::run_lab((*configs)[e], simulation_parameters(ex, (*configs)[e].scenario, p), rc);
           } catch (const lab::Cancelled&) {
             throw;
           } catch (const std::exception&) {
@@ -107,7 +108,7 @@ Evaluator lab_evaluator(const CalibrationConfig& c, std::optional<std::filesyste
             // times: run the point again from its start (the same seed gives the same run).
             if (!rc.resume) throw;
             rc.resume = false;
-            rep = lab::run_lab((*configs)[e], p, rc);
+            rep = lab::run_lab((*configs)[e], simulation_parameters(ex, (*configs)[e].scenario, p), rc);
           }
         } catch (const lab::Cancelled&) {
           throw;

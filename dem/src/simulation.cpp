@@ -29,6 +29,11 @@ void Simulation::Impl::setup() {
         jkr = std::max(jkr, -jkr_break_overlap(rmax / 2, sc.materials.law(a, c).E_star, sc.materials.law(a, c).gamma));
   skin = 0.25 * rmax;
   reach = skin + 1.5 * jkr;
+  // Work the adhesion can do on a body: the pull-off force 3πγR* over a radius.
+  for (std::size_t a = 0; a < sc.materials.size(); ++a)
+    for (std::size_t c = 0; c < sc.materials.size(); ++c)
+      if (sc.materials.has_pair(a, c))
+        adhesion_work = std::max(adhesion_work, 3.0 * std::numbers::pi * sc.materials.law(a, c).gamma * rmax * rmax);
   for (int w = 0; w < static_cast<int>(sc.walls.size()); ++w) {
     const auto& wall = sc.walls[w];
     if (wall.kind == Wall::Kind::plane) {
@@ -198,7 +203,7 @@ double Simulation::Impl::energy_scale() const {
                                                                : 2 * std::numbers::pi * w.motion.frequency * w.motion.amplitude;
     v2 = std::max(v2, vw * vw);
   }
-  return m * (sc.gravity.norm() * 10.0 * rmax + v2);
+  return m * (sc.gravity.norm() * 10.0 * rmax + v2) + static_cast<double>(b.size()) * adhesion_work;
 }
 
 void Simulation::Impl::check_energy_surge() {

@@ -280,6 +280,39 @@ TEST(CalibrationConfig, BadConfigsNameTheKey) {
   EXPECT_NE(error("LN_BOBYQA", "LN_MAGIC").find("method.algorithm: unknown algorithm 'LN_MAGIC'"), std::string::npos);
   EXPECT_NE(error("test: heap", "test: vibrate").find("experiments[0].test"), std::string::npos);
   EXPECT_NE(error("strategy: surrogate", "strategy: guess").find("method.strategy"), std::string::npos);
+  EXPECT_NE(error("test: heap,", "test: heap, measured_youngs_modulus: {x: 1e9},").find("measured_youngs_modulus.x: unknown material 'x'"),
+            std::string::npos);
+  EXPECT_NE(error("test: heap,", "test: heap, measured_youngs_modulus: {g: -1},").find("measured_youngs_modulus.g: must be > 0"),
+            std::string::npos);
+}
+
+TEST(Cohesion, MeasuredSurfaceEnergiesAreScaledToTheSimulationModulus) {
+  // §5.4.2: EP at E_sim = 0.25 GPa (G = 100 MPa, ν = 0.25) for granules of E = 1.6 GPa.
+  dem::Scenario s;
+  const int ep = s.materials.add({"EP", 2320, 1.0e8, 0.25});
+  const int bp = s.materials.add({"BP", 780, 1.0e8, 0.25});
+  s.materials.set_interaction(ep, ep, {0.1, 0.75, 0.05, 0.0});
+  s.materials.set_interaction(ep, bp, {0.2, 0.70, 0.10, 0.0});
+  s.materials.set_interaction(bp, bp, {0.2, 0.62, 0.10, 0.0});
+  Experiment x;
+  x.measured_youngs = {{"EP", 1.6e9}};
+  lab::ParameterSet p;
+  p.set("interactions[EP,*].surface_energy", 0.086).set("interactions[BP,BP].friction", 0.5);
+  dem::Scenario run = s;
+  simulation_parameters(x, s, p).apply(run);
+  const double E_sim = effective_modulus(0.25e9, 0.25, 0.25e9, 0.25);
+  EXPECT_NEAR(run.materials.interaction(ep, ep).surface_energy,
+              scale_gamma_to_modulus(0.086, effective_modulus(1.6e9, 0.25, 1.6e9, 0.25), E_sim), 1e-12);
+  EXPECT_NEAR(run.materials.interaction(ep, ep).surface_energy, 0.0409, 0.0005);  // as `calibrate cohesion` prints
+  EXPECT_NEAR(run.materials.interaction(ep, bp).surface_energy,
+              scale_gamma_to_modulus(0.086, effective_modulus(1.6e9, 0.25, 0.25e9, 0.25), E_sim), 1e-12);
+  EXPECT_LT(run.materials.interaction(ep, ep).surface_energy, run.materials.interaction(ep, bp).surface_energy);
+  EXPECT_EQ(run.materials.interaction(bp, bp).surface_energy, 0.0);
+  EXPECT_EQ(run.materials.interaction(bp, bp).friction, 0.5);  // the other overrides stay
+  // Without measured moduli the overrides are used as they are.
+  dem::Scenario plain = s;
+  simulation_parameters(Experiment{}, s, p).apply(plain);
+  EXPECT_EQ(plain.materials.interaction(ep, ep).surface_energy, 0.086);
 }
 
 }  // namespace

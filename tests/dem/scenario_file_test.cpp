@@ -99,6 +99,9 @@ TEST(ScenarioFile, BadInputNamesFileAndKey) {
   expect_error(dir, "duration: [1, 2\n", "line");
   expect_error(dir, replace(kGood, "{shape: duo, material: glass, count: 5,", "{shape: duo, material: glass, count: 5, mass_rate: 1,"),
                "not both");
+  expect_error(dir, replace(kGood, "material: glass, count: 5,", "material: glass, count: 1e12,"), "factories[0].count: 1000000000000 bodies is more than");
+  expect_error(dir, replace(kGood, "material: glass, count: 5,", "material: glass, mass_rate: 1e30, total_mass: 1e30,"),
+               "factories[0].total_mass: 1e+30 kg is");
   pb::test::write_text(dir / "m.yaml", replace(kGood, "walls:\n", "walls:\n  - {mesh: nothere.stl, units: mm, material: perspex}\n"));
   try {
     load_scenario(dir / "m.yaml");

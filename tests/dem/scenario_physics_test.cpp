@@ -51,7 +51,7 @@ TEST(Incline, SlidesAboveTheCriticalAngle) {
 }
 
 /// Sphere stuck under a ceiling by JKR with weight = factor × 3πγR*; returns its drop.
-double hanging_drop(double factor) {
+double hanging_drop(double factor, double overlap = 1e-4) {
   Interaction in;
   in.restitution = 0.3;
   in.friction = 0.5;
@@ -61,7 +61,7 @@ double hanging_drop(double factor) {
   const double mass = 2500 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   s.gravity = {0, 0, -factor * 3 * std::numbers::pi * 0.05 * r / mass};
   s.walls.push_back(plane_wall({0, 0, 0}, {0, 0, -1}));  // ceiling, particles below
-  s.particles.push_back(ball({0, 0, -r * (1 - 1e-4)}));  // touching: the JKR bond forms
+  s.particles.push_back(ball({0, 0, -r * (1 - overlap)}));  // touching: the JKR bond forms
   Simulation sim(std::move(s));
   sim.run_until(0.02);
   return -r - sim.bodies().x[0].z();
@@ -71,6 +71,23 @@ TEST(Jkr, SphereHangsBelowPullOffAndFallsAbove) {
   const double r = 0.5e-3;
   EXPECT_LT(hanging_drop(0.7), 0.05 * r);
   EXPECT_GT(hanging_drop(1.3), 2.0 * r);
+  // The bond forms at exactly zero overlap (δ >= 0), not only once the sphere overlaps.
+  EXPECT_LT(hanging_drop(0.7, 0.0), 0.05 * r);
+}
+
+TEST(Jkr, SpheresExactlyTouchingPullIntoContact) {
+  Interaction in;
+  in.restitution = 0.3;
+  in.surface_energy = 0.05;
+  const double r = 0.5e-3;
+  Scenario s = base_scenario(in, r);
+  s.particles.push_back(ball({r, 0, 0}));
+  s.particles.push_back(ball({-r, 0, 0}));  // centres exactly 2r apart: zero overlap
+  Simulation sim(std::move(s));
+  sim.run_until(2e-3);
+  // The JKR attraction at δ = 0 pulls them to the equilibrium overlap (the Hertz law would
+  // leave them as they are).
+  EXPECT_LT((sim.bodies().x[0] - sim.bodies().x[1]).norm(), 2 * r * (1 - 1e-4));
 }
 
 std::vector<pb::Sphere> asymmetric_clump() {

@@ -110,6 +110,7 @@ struct Simulation::Impl {
   // ---- neighbours --------------------------------------------------------------------
   NeighbourList nl;
   double skin = 0.0, reach = 0.0;
+  double adhesion_work = 0.0;  // per body, for the blow-up check's energy scale (JKR)
   bool rebuild_needed = true;
   std::vector<int> pending_new_to_old;
 

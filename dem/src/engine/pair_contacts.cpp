@@ -23,7 +23,7 @@ void Simulation::Impl::collect_pairs(int begin, int end, std::vector<PairRef>& o
       const ElementPos& pj = x[partner[k]];
       const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z, sum_r = pi.r + pj.r;
       o[n] = {i, k};
-      n += (dx * dx + dy * dy + dz * dz < sum_r * sum_r) | (active[k] != 0);
+      n += (dx * dx + dy * dy + dz * dz <= sum_r * sum_r) | (active[k] != 0);  // <=: JKR bonds at δ = 0
     }
   }
   out.resize(n);
@@ -54,14 +54,15 @@ void Simulation::Impl::pair_contact(int i, int k, Sink& sink) {
   const double sum_r = pi.r + pj.r;
   const double d2 = d.squaredNorm();
   ContactHistory& h = nl.history[k];
-  if (d2 >= sum_r * sum_r && !h.bonded) {  // separated: the history ends
+  const PairLaw& law = sc.materials.law(elem_material[i], elem_material[j]);
+  // Separated (d² against (r_i + r_j)², the sign of the overlap): the history ends.
+  if (!h.bonded && (law.gamma > 0.0 ? d2 > sum_r * sum_r : d2 >= sum_r * sum_r)) {
     h = ContactHistory{};
     nl.active[k] = 0;
     return;
   }
   const ElementKin& ki = kin[i];
   const ElementKin& kj = kin[j];
-  const PairLaw& law = sc.materials.law(elem_material[i], elem_material[j]);
   const double dist = std::sqrt(d2);
   const double delta = sum_r - dist;
   const Eigen::Vector3d n = d * (1.0 / dist);

@@ -120,7 +120,8 @@ void Simulation::Impl::plane_contacts(int begin, int end, Sink& sink, PairBatch&
       const double gap = planes[p].gap(x, plane_origin[p], normal);
       const double delta = xr[i].r - gap;
       const std::size_t slot = i * planes.size() + p;
-      if (delta <= 0.0) {  // apart: touch the history only if it is in use
+      const PairLaw& law = sc.materials.law(elem_material[i], planes[p].material);
+      if (contact_apart(delta, law)) {  // touch the history only if it is in use
         if (!plane_active[slot]) continue;
         if (!plane_history[slot].bonded) {
           plane_history[slot] = ContactHistory{};
@@ -128,7 +129,6 @@ void Simulation::Impl::plane_contacts(int begin, int end, Sink& sink, PairBatch&
           continue;
         }
       }
-      const PairLaw& law = sc.materials.law(elem_material[i], planes[p].material);
       if (law.gamma > 0.0) {
         ContactHistory& h = plane_history[slot];
         const bool in = wall_contact(i, normal, delta, plane_velocity[p], law, h, sink.F[i], sink.T[i], sink);
@@ -179,7 +179,7 @@ void Simulation::Impl::mesh_contacts(int begin, int end, Sink& sink, PairBatch& 
         for (const auto& o : old)
           if (o.key == key) h = o.history;
         const double delta = pi.r - tch.distance;
-        if (delta <= 0.0 && !h.bonded) continue;
+        if (contact_apart(delta, law) && !h.bonded) continue;
         const Eigen::Vector3d n = (p - tch.cp.point) / tch.distance;
         if (law.gamma > 0.0) {
           if (wall_contact(i, n, delta, mesh_velocity[m], law, h, sink.F[i], sink.T[i], sink))

@@ -32,6 +32,13 @@ Factory read_factory(const ConfigNode& n, const Scenario& s, bool with_region) {
     f.total_mass = n.positive("total_mass");
   }
   f.start = n.number("start", 0.0);
+  // More bodies than any run here could hold is a typo (1e12 for 1e2), not a wish.
+  constexpr double kMaxBodies = 1e8;
+  const double body_mass = s.materials.material(f.material).density * s.shapes[f.shape].volume;
+  if (f.count > kMaxBodies) n.fail("count", fmt::format("{} bodies is more than the {:g} a run can hold", f.count, kMaxBodies));
+  if (f.total_mass / body_mass > kMaxBodies)
+    n.fail("total_mass", fmt::format("{:g} kg is {:.3g} bodies of {:.3g} kg, more than the {:g} a run can hold", f.total_mass,
+                                     f.total_mass / body_mass, body_mass, kMaxBodies));
   if (with_region) {
     const ConfigNode region = n.need("region");
     region.allow({"box"});

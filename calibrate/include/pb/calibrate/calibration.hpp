@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "pb/calibrate/gaussian_process.hpp"
+#include "pb/dem/scenario.hpp"
+#include "pb/lab/parameter_set.hpp"
 
 namespace pb::calibrate {
 
@@ -25,6 +27,10 @@ struct Experiment {
   std::string test;                  ///< heap, pack, drop, discharge
   std::filesystem::path config;      ///< the lab config
   std::vector<Target> targets;
+  /// `measured_youngs_modulus: {M: E}` [Pa]: the experiment's surface energies (its config's
+  /// and the calibrated ones) are the measured Γ at these real moduli, and each run uses
+  /// Γ_sim = Γ_exp (E*_sim/E*_exp)^{2/5} (eq. 5.1) per pair; unlisted materials keep theirs.
+  std::map<std::string, double> measured_youngs;
 };
 
 struct ParameterSpec {
@@ -92,6 +98,11 @@ using Evaluator = std::function<Measurement(const std::vector<double>& x, int in
 /// The DEM evaluator: each experiment's lab test in-process with the parameters applied,
 /// run folders (and checkpoints) under `runs_dir` if given, `threads` per run.
 Evaluator lab_evaluator(const CalibrationConfig& c, std::optional<std::filesystem::path> runs_dir, int threads);
+
+/// The overrides a run of experiment `x` uses: `p`, with every surface energy of the
+/// resulting scenario scaled from the measured moduli to the simulation's (eq. 5.1) when
+/// the experiment gives `measured_youngs_modulus`; `p` unchanged otherwise.
+lab::ParameterSet simulation_parameters(const Experiment& x, const dem::Scenario& s, const lab::ParameterSet& p);
 
 /// Checks every experiment's config against the parameter paths (at the start or the
 /// middle of the bounds) without running.

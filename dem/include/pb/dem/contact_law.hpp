@@ -86,6 +86,10 @@ inline double jkr_break_overlap(double R_eff, double E_star, double gamma) {
 /// of the Hertz radius and a_c. δ must be >= δ_c.
 double jkr_contact_radius(double delta, double R_eff, double E_star, double gamma);
 
+/// Whether a contact at overlap δ (negative: gap) is apart: a JKR bond forms at δ >= 0 (a
+/// sphere placed exactly touching sticks), a Hertz contact needs δ > 0.
+inline bool contact_apart(double delta, const PairLaw& law) { return law.gamma > 0.0 ? delta < 0.0 : delta <= 0.0; }
+
 /// Per-contact memory carried between steps.
 struct ContactHistory {
   Eigen::Vector3d xi = Eigen::Vector3d::Zero();  ///< tangential spring displacement [m]
