@@ -458,12 +458,31 @@ CalibrationResult calibrate(const CalibrationConfig& c, const Evaluator& evaluat
       if (few || sv.size() == 0 || sv[sv.size() - 1] < 0.05 * sv[0]) {
         const Eigen::VectorXd v = svd.matrixV().col(L.d - 1);
         std::string names;
+        int named = 0;
         for (int k = 0; k < L.d; ++k)
-          if (std::abs(v[k]) > 0.3) names += (names.empty() ? "" : ", ") + c.parameters[k].path;
-        r.warnings.push_back(fmt::format("not identifiable from these targets: {} can trade off against each other "
-                                         "({}); add a target that responds differently (e.g. a packing density)",
-                                         names.empty() ? "the parameters" : names,
-                                         few ? "fewer targets than parameters" : "their sensitivities are nearly parallel"));
+          if (std::abs(v[k]) > 0.3) names += (names.empty() ? "" : ", ") + c.parameters[k].path, ++named;
+        if (named == 1 && !few)
+          r.warnings.push_back(fmt::format("not identifiable from these targets: {} barely changes them over its bounds; "
+                                           "fix it, or add a target that responds to it", names));
+        else
+          r.warnings.push_back(fmt::format("not identifiable from these targets: {} can trade off against each other "
+                                           "({}); add a target that responds differently (e.g. a packing density)",
+                                           names.empty() ? "the parameters" : names,
+                                           few ? "fewer targets than parameters" : "their sensitivities are nearly parallel"));
+      }
+      // A target the surrogate never brings into its band anywhere within the bounds.
+      std::vector<double> lo(L.targets.size(), HUGE_VAL), hi(L.targets.size(), -HUGE_VAL);
+      for (const auto& v : latin_hypercube(2000, L.d, c.seed * 7919 + 3)) {
+        const std::vector<double> q = L.predicted(v);
+        for (std::size_t t = 0; t < q.size(); ++t) lo[t] = std::min(lo[t], q[t]), hi[t] = std::max(hi[t], q[t]);
+      }
+      for (std::size_t t = 0; t < L.targets.size(); ++t) {
+        const Target& tg = L.targets[t];
+        const double band = c.within_sigma * tg.sigma;
+        if (tg.value + band < lo[t] || tg.value - band > hi[t])
+          r.warnings.push_back(fmt::format("{} = {:.4g} ± {:.3g} is out of reach within the bounds: the surrogate predicts "
+                                           "{:.4g} … {:.4g} there; widen the bounds or calibrate another parameter",
+                                           tg.quantity, tg.value, band, lo[t], hi[t]));
       }
     }
   }

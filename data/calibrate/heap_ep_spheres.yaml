@@ -15,5 +15,5 @@ heap:
   feed_region: {min: [0.021, 0.0, 0.030], max: [0.029, 0.008, 0.038]}
   feed:
     - {shape: EP, material: EP, mass_rate: 0.006, total_mass: 0.0012}
-  settle: {speed: 0.005, time: 0.1}
-  max_time: 3
+  settle: {speed: 0.01, time: 0.05}   # a cohesive heap creeps: 1 cm/s rms is at rest here
+  max_time: 1.5

@@ -13,6 +13,6 @@ calibrate:
       targets:
         - {quantity: angle_of_repose, value: 37.6, sigma: 1.0}   # deg, 0.5 wt % PEG
   parameters:
-    - {path: "interactions[EP,EP].surface_energy", bounds: [0.0, 0.5], start: 0.086}
-  method: {strategy: surrogate, initial_design: 2, max_evaluations: 4}
+    - {path: "interactions[EP,EP].surface_energy", bounds: [0.0, 0.1], start: 0.086}
+  method: {strategy: surrogate, initial_design: 3, max_evaluations: 5}
   replicates: 1

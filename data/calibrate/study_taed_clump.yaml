@@ -16,6 +16,6 @@ calibrate:
   parameters:
     - {path: "interactions[TAED,*].rolling_friction", bounds: [0.01, 0.3], start: 0.1}
     - {path: "interactions[TAED,TAED].friction", bounds: [0.5, 1.0], start: 0.76}
-  method: {strategy: surrogate, initial_design: 4, max_evaluations: 8}
+  method: {strategy: surrogate, initial_design: 4, max_evaluations: 5}
   replicates: 1
   stop: {within_sigma: 1.0}

@@ -222,6 +222,22 @@ TEST(Calibrate, OneTargetTwoParametersIsFlaggedNotIdentifiable) {
   EXPECT_NE(r.warnings[0].find("not identifiable"), std::string::npos) << r.warnings[0];
 }
 
+TEST(Calibrate, ATargetOutOfReachIsNamed) {
+  // The fake heap's density spans 640 − 180 x0² − 150 x1 ≈ 449 … 631 over the bounds: 420 is
+  // out of reach (like the TAED stand-in's density in docs/calibration.md); the angle is not.
+  CalibrationConfig c = fake_config("surrogate", {0.55, 0.12});
+  c.experiments[0].targets[1].value = 420;
+  c.method.max_evaluations = 10;
+  const CalibrationResult r = calibrate(c, fake_evaluator(), {.progress = false});
+  EXPECT_FALSE(r.converged);
+  int reach = 0;
+  for (const auto& w : r.warnings) {
+    reach += w.find("out of reach") != std::string::npos;
+    if (w.find("out of reach") != std::string::npos) EXPECT_EQ(w.rfind("bulk_density = 420", 0), 0u) << w;
+  }
+  EXPECT_EQ(reach, 1);
+}
+
 TEST(Cohesion, TheStudysNumbers) {
   // §5.4.2: EP granules, E = 1.6 GPa, ν = 0.25, R = 650 µm as the study gives it (R* = R/2),
   // ρ = 2320 kg/m³.
