@@ -139,15 +139,18 @@ struct Loop {
     }
   }
 
-  /// Evaluates points with consecutive indices, `jobs` at a time; records them in order.
+  /// Evaluates points with consecutive indices, `jobs` DEM runs at a time (points already in
+  /// a resumed history take no slot); records them in order.
   void run_batch(const std::vector<std::vector<double>>& xs) {
     const int first = static_cast<int>(history.size());
     std::vector<Evaluation> out(xs.size());
     std::vector<std::exception_ptr> errors(xs.size());
     const int jobs = std::max(1, o.jobs);
-    for (std::size_t lo = 0; lo < xs.size(); lo += jobs) {
+    for (std::size_t lo = 0, hi = 0; lo < xs.size(); lo = hi) {
+      for (int runs = 0; hi < xs.size() && runs < jobs; ++hi) runs += !recorded.count(first + static_cast<int>(hi));
+      while (hi < xs.size() && recorded.count(first + static_cast<int>(hi))) ++hi;
       std::vector<std::thread> pool;
-      for (std::size_t i = lo; i < std::min(xs.size(), lo + jobs); ++i)
+      for (std::size_t i = lo; i < hi; ++i)
         pool.emplace_back([&, i] {
           try {
             out[i] = run_point(xs[i], first + static_cast<int>(i));
@@ -156,7 +159,7 @@ struct Loop {
           }
         });
       for (auto& t : pool) t.join();
-      for (std::size_t i = lo; i < std::min(xs.size(), lo + jobs); ++i) {
+      for (std::size_t i = lo; i < hi; ++i) {
         if (errors[i]) std::rethrow_exception(errors[i]);
         record(out[i]);
       }

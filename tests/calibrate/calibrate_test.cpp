@@ -2,9 +2,12 @@
 // tests" with a known truth, resume after a kill, failed points, and the Cohesion number.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <random>
+#include <thread>
 
 #include "pb/calibrate/calibration.hpp"
 #include "pb/calibrate/cohesion.hpp"
@@ -205,6 +208,34 @@ TEST(Calibrate, JobsDoNotChangeTheHistory) {
     const std::string head = test::read_text(dir / "one" / png).substr(0, 8);
     EXPECT_EQ(head, std::string("\x89PNG\r\n\x1a\n", 8)) << png;
   }
+}
+
+TEST(Calibrate, AResumedDesignKeepsItsJobsBusy) {
+  // A design of 4 killed after its first point: resumed with --jobs 3, the three left run at
+  // once (the recorded point takes no slot; grouping from point 0 ran 2, then 1), and the
+  // history is the uninterrupted one.
+  test::TempDir dir;
+  CalibrationConfig c = fake_config("surrogate", {0.55, 0.12});
+  c.method.initial_design = c.method.max_evaluations = 4;
+  calibrate(c, fake_evaluator(), {.out_dir = dir / "whole", .progress = false});
+  int calls = 0;
+  const Evaluator dying = [&](const std::vector<double>& x, int i, const std::vector<unsigned long>& s) {
+    if (++calls == 2) throw std::runtime_error("killed");
+    return fake_evaluator()(x, i, s);
+  };
+  EXPECT_THROW(calibrate(c, dying, {.out_dir = dir / "split", .progress = false}), std::runtime_error);
+  std::atomic<int> running{0}, most{0};
+  const Evaluator slow = [&](const std::vector<double>& x, int i, const std::vector<unsigned long>& s) {
+    const int now = ++running;
+    for (int m = most; now > m && !most.compare_exchange_weak(m, now);) {
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    --running;
+    return fake_evaluator()(x, i, s);
+  };
+  calibrate(c, slow, {.out_dir = dir / "split", .resume = true, .jobs = 3, .progress = false});
+  EXPECT_EQ(most.load(), 3);
+  EXPECT_EQ(history_without_times(dir / "split" / "history.jsonl"), history_without_times(dir / "whole" / "history.jsonl"));
 }
 
 TEST(Calibrate, OneTargetTwoParametersIsFlaggedNotIdentifiable) {
