@@ -77,8 +77,9 @@ CalibrationConfig read_calibration_config(const std::filesystem::path& path) {
       x.targets.push_back(tg);
     }
     for (const auto& [name, v] : e.sub("measured_youngs_modulus").entries()) {
-      x.measured_youngs[name] = v.as_number();
-      if (!(x.measured_youngs[name] > 0)) e.fail("measured_youngs_modulus." + name, "must be > 0 Pa");
+      const double E = v.as_number();
+      if (!(E > 0)) e.fail("measured_youngs_modulus." + name, "must be > 0 Pa");
+      x.measured_youngs[name] = E;
     }
     cfg.experiments.push_back(x);
   }
@@ -144,7 +145,7 @@ void check_calibration(const CalibrationConfig& c) {
     const auto& x = c.experiments[e];
     try {
       const lab::LabConfig lc = lab::load_lab_config(x.config, x.test);
-      for (const auto& [name, E] : x.measured_youngs) lc.scenario.materials.index(name, "measured_youngs_modulus." + name);
+      check_measured_moduli(x, lc.scenario);
       lab::check_parameters(lc, simulation_parameters(x, lc.scenario, p));
     } catch (const Error& err) {
       throw Error(fmt::format("{}: calibrate.experiments[{}]: {}", c.file.string(), e, err.what()));

@@ -76,7 +76,7 @@ Evaluator lab_evaluator(const CalibrationConfig& c, std::optional<std::filesyste
     for (const auto& tg : x.targets)
       if (!quantity_info(x.test, tg.quantity)) throw Error(fmt::format("calibrate: the {} test has no quantity '{}'", x.test, tg.quantity));
     configs->push_back(lab::load_lab_config(x.config, x.test));
-    for (const auto& [name, E] : x.measured_youngs) configs->back().scenario.materials.index(name, "measured_youngs_modulus." + name);
+    check_measured_moduli(x, configs->back().scenario);
   }
   return [c, configs, runs_dir, threads](const std::vector<double>& x, int index, const std::vector<unsigned long>& seeds) {
     Measurement m;

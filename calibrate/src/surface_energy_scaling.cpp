@@ -6,6 +6,10 @@
 
 namespace pb::calibrate {
 
+void check_measured_moduli(const Experiment& x, const dem::Scenario& s) {
+  for (const auto& [name, E] : x.measured_youngs) s.materials.index(name, "measured_youngs_modulus." + name);
+}
+
 lab::ParameterSet simulation_parameters(const Experiment& x, const dem::Scenario& s, const lab::ParameterSet& p) {
   if (x.measured_youngs.empty()) return p;
   dem::Scenario run = s;

@@ -25,15 +25,14 @@ void Simulation::Impl::setup() {
   for (const auto& s : sc.shapes) rmax = std::max(rmax, s.max_radius());
   for (std::size_t a = 0; a < sc.materials.size(); ++a)
     for (std::size_t c = 0; c < sc.materials.size(); ++c)
-      if (sc.materials.has_pair(a, c) && sc.materials.law(a, c).gamma > 0.0)
-        jkr = std::max(jkr, -jkr_break_overlap(rmax / 2, sc.materials.law(a, c).E_star, sc.materials.law(a, c).gamma));
+      if (sc.materials.has_pair(a, c) && sc.materials.law(a, c).gamma > 0.0) {
+        const PairLaw& law = sc.materials.law(a, c);
+        jkr = std::max(jkr, -jkr_break_overlap(rmax / 2, law.E_star, law.gamma));
+        // Work the adhesion can do on a body: the pull-off force 3πγR* over a radius.
+        adhesion_work = std::max(adhesion_work, 3.0 * std::numbers::pi * law.gamma * rmax * rmax);
+      }
   skin = 0.25 * rmax;
   reach = skin + 1.5 * jkr;
-  // Work the adhesion can do on a body: the pull-off force 3πγR* over a radius.
-  for (std::size_t a = 0; a < sc.materials.size(); ++a)
-    for (std::size_t c = 0; c < sc.materials.size(); ++c)
-      if (sc.materials.has_pair(a, c))
-        adhesion_work = std::max(adhesion_work, 3.0 * std::numbers::pi * sc.materials.law(a, c).gamma * rmax * rmax);
   for (int w = 0; w < static_cast<int>(sc.walls.size()); ++w) {
     const auto& wall = sc.walls[w];
     if (wall.kind == Wall::Kind::plane) {

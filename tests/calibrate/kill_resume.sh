@@ -36,19 +36,5 @@ for delay in 0.7 1.9 3.1; do
   wait "$pid" 2>/dev/null || true
   "$PB" -q calibrate "$dir/cal.yaml" --threads 1 --resume -o "$out"
 done
-python3 - "$dir" <<'PY'
-import json, sys, glob, os
-def load(p):
-    out = []
-    for line in open(p):
-        j = json.loads(line)
-        j.pop("wall_seconds"); j.pop("run_folder")
-        out.append(j)
-    return out
-d = sys.argv[1]
-whole = load(os.path.join(d, "whole", "history.jsonl"))
-assert len(whole) == 5, f"{len(whole)} evaluations, expected 5"
-for k in sorted(glob.glob(os.path.join(d, "killed_*"))):
-    assert load(os.path.join(k, "history.jsonl")) == whole, f"{k}: the resumed history differs"
-print(f"kill -9 and --resume: {len(whole)} evaluations, identical to the uninterrupted history at 3 kill times")
-PY
+n=$(python3 "$(dirname "$0")/same_history.py" 5 "$dir/whole/history.jsonl" "$dir"/killed_*/history.jsonl)
+echo "kill -9 and --resume: $n evaluations, identical to the uninterrupted history at 3 kill times"

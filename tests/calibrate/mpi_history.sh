@@ -21,17 +21,5 @@ YAML
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 "$PB" -q calibrate "$dir/cal.yaml" --jobs 1 -o "$dir/one"
 mpirun --oversubscribe -np 3 "$PB" -q calibrate "$dir/cal.yaml" -o "$dir/mpi"
-python3 - "$dir/one/history.jsonl" "$dir/mpi/history.jsonl" <<'PY'
-import json, sys
-def load(p):
-    out = []
-    for line in open(p):
-        j = json.loads(line)
-        j.pop("wall_seconds"); j.pop("run_folder")
-        out.append(j)
-    return out
-a, b = load(sys.argv[1]), load(sys.argv[2])
-assert len(a) == 8, f"{len(a)} evaluations, expected 8"
-assert a == b, "the mpirun history differs from --jobs 1"
-print(f"mpi history: {len(a)} evaluations, identical to --jobs 1")
-PY
+n=$(python3 "$(dirname "$0")/same_history.py" 8 "$dir/one/history.jsonl" "$dir/mpi/history.jsonl")
+echo "mpi history: $n evaluations, identical to --jobs 1"

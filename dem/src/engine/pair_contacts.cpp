@@ -55,16 +55,15 @@ void Simulation::Impl::pair_contact(int i, int k, Sink& sink) {
   const double d2 = d.squaredNorm();
   ContactHistory& h = nl.history[k];
   const PairLaw& law = sc.materials.law(elem_material[i], elem_material[j]);
-  // Separated (d² against (r_i + r_j)², the sign of the overlap): the history ends.
-  if (!h.bonded && (law.gamma > 0.0 ? d2 > sum_r * sum_r : d2 >= sum_r * sum_r)) {
+  const double dist = std::sqrt(d2);
+  const double delta = sum_r - dist;
+  if (!h.bonded && contact_apart(delta, law)) {  // separated: the history ends
     h = ContactHistory{};
     nl.active[k] = 0;
     return;
   }
   const ElementKin& ki = kin[i];
   const ElementKin& kj = kin[j];
-  const double dist = std::sqrt(d2);
-  const double delta = sum_r - dist;
   const Eigen::Vector3d n = d * (1.0 / dist);
   const double li = pi.r - 0.5 * delta, lj = pj.r - 0.5 * delta;  // centre → contact point
   const ContactKinematics c_kin{n, delta, pi.r * pj.r / sum_r, ki.m * kj.m / (ki.m + kj.m),

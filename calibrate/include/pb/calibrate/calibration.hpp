@@ -103,6 +103,8 @@ Evaluator lab_evaluator(const CalibrationConfig& c, std::optional<std::filesyste
 /// resulting scenario scaled from the measured moduli to the simulation's (eq. 5.1) when
 /// the experiment gives `measured_youngs_modulus`; `p` unchanged otherwise.
 lab::ParameterSet simulation_parameters(const Experiment& x, const dem::Scenario& s, const lab::ParameterSet& p);
+/// Throws pb::Error naming `measured_youngs_modulus.M` for a material `s` does not have.
+void check_measured_moduli(const Experiment& x, const dem::Scenario& s);
 
 /// Checks every experiment's config against the parameter paths (at the start or the
 /// middle of the bounds) without running.
