@@ -20,6 +20,9 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <csignal>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "pb/lab/lab_tests.hpp"
 #include "pb/dem/simulation.hpp"
@@ -84,6 +87,43 @@ dem::Scenario pour_scenario(long bodies, bool clumps) {
   return s;
 }
 
+/// Busy-looping child processes for the lifetime of this object: the load of a browser, a
+/// second calibration job or a neighbour on a shared node, started by the benchmark itself.
+class BusyCores {
+ public:
+  explicit BusyCores(int n) {
+    for (int k = 0; k < n; ++k) {
+      const pid_t pid = ::fork();
+      if (pid == 0)
+        for (;;) asm volatile("" ::: "memory");  // a spinning core, until killed
+      if (pid < 0) throw Error("bench: cannot start a busy process (fork failed)");
+      pids_.push_back(pid);
+    }
+  }
+  ~BusyCores() {
+    for (pid_t pid : pids_) ::kill(pid, SIGKILL);
+    for (pid_t pid : pids_) ::waitpid(pid, nullptr, 0);
+  }
+  BusyCores(const BusyCores&) = delete;
+  BusyCores& operator=(const BusyCores&) = delete;
+
+ private:
+  std::vector<pid_t> pids_;
+};
+
+/// The pour from insertion, as data/bench/pour_10k.yaml: the same bodies rained from a
+/// factory over the top of the box at 0.5 m/s, instead of a lattice near the floor.
+dem::Scenario whole_pour_scenario(long bodies, bool clumps) {
+  dem::Scenario s = pour_scenario(0, clumps);
+  dem::Factory f;
+  f.count = bodies;
+  f.region_min = {0.5e-3, 0.5e-3, 20e-3};
+  f.region_max = {29.5e-3, 15.5e-3, 59e-3};
+  f.velocity = {0, 0, -0.5};
+  s.factories.push_back(f);
+  return s;
+}
+
 struct PourArgs {
   long spheres = 10000;
   long clumps = 0;
@@ -91,14 +131,50 @@ struct PourArgs {
   long steps = 2000;
   int repeat = 3;
   std::vector<int> threads{1, 2};
+  int busy = 0;
+  bool whole = false;
   std::string bed, json;
 };
+
+/// --whole: each thread count pours from insertion for --steps steps, once, timed whole.
+int bench_whole_pour(const PourArgs& a) {
+  const bool clumps = a.clumps > 0;
+  const long bodies = clumps ? a.clumps : a.spheres;
+  fmt::print("pour from insertion: {} {} rained into the box, {} steps timed whole{}\n", bodies,
+             clumps ? "5-sphere clumps" : "spheres (d = 1 mm)", a.steps,
+             a.busy ? fmt::format(", {} busy process(es) running", a.busy) : "");
+  fmt::print("{:>8} {:>10} {:>12} {:>14} {:>10}\n", "threads", "bodies", "wall_s", "sphere-steps/s", "speed-up");
+  const BusyCores busy(a.busy);
+  nlohmann::json rows = nlohmann::json::array();
+  double base = 0.0;
+  for (int th : a.threads) {
+    omp_set_num_threads(th);
+    dem::Simulation sim(whole_pour_scenario(bodies, clumps));
+    double element_steps = 0.0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long k = 0; k < a.steps; ++k) {
+      sim.step();
+      element_steps += static_cast<double>(sim.elements().size());
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (base == 0.0) base = wall;
+    fmt::print("{:>8} {:>10} {:>12.2f} {:>14.3g} {:>9.2f}x\n", th, sim.bodies().size(), wall, element_steps / wall, base / wall);
+    rows.push_back({{"threads", th}, {"bodies", sim.bodies().size()}, {"steps", a.steps}, {"wall_seconds", wall},
+                    {"sphere_steps_per_s", element_steps / wall}, {"busy_processes", a.busy},
+                    {"speed_up_over_first_row", base / wall}});
+  }
+  if (!a.json.empty()) write_file_atomic(a.json, nlohmann::json{{"units", {{"wall_seconds", "s"}, {"sphere_steps_per_s", "1/s"}}}, {"rows", rows}}.dump(2) + "\n");
+  return 0;
+}
 
 int bench_pour(const PourArgs& a) {
   const bool clumps = a.clumps > 0;
   const long bodies = clumps ? a.clumps : a.spheres;
-  fmt::print("pour: {} {}, settle {:.3g} s, then the best of {} x {} timed steps\n", bodies,
-             clumps ? "5-sphere clumps" : "spheres (d = 1 mm)", a.settle, a.repeat, a.steps);
+  if (a.whole) return bench_whole_pour(a);
+  fmt::print("pour: {} {}, settle {:.3g} s, then the best of {} x {} timed steps{}\n", bodies,
+             clumps ? "5-sphere clumps" : "spheres (d = 1 mm)", a.settle, a.repeat, a.steps,
+             a.busy ? fmt::format(", {} busy process(es) running", a.busy) : "");
+  const BusyCores busy(a.busy);
   // Sleeping OpenMP threads wake in ~25 µs per parallel region instead of ~3 µs spinning:
   // multi-thread rows then measure the wake-ups (scripts/test.sh sets PASSIVE for tests).
   if (const char* policy = std::getenv("OMP_WAIT_POLICY"); policy && std::string(policy) == "PASSIVE")
@@ -263,7 +339,7 @@ void add_bench_command(CLI::App& app, Action& action) {
   shape->callback([&action, a] { action = [a] { return bench_shape(a->triangles, a->spheres, a->json); }; });
 
   auto p = std::make_shared<PourArgs>();
-  auto* pour = bench->add_subcommand("pour", "DEM throughput (sphere-steps/s) on a settled bed in a 30x16x60 mm box");
+  auto* pour = bench->add_subcommand("pour", "DEM throughput (sphere-steps/s) on a settled bed in a 30x16x60 mm box, or (--whole) over the pour from insertion; --busy N adds competing load");
   pour->add_option("--spheres", p->spheres, "Number of d = 1 mm spheres")->capture_default_str();
   pour->add_option("--clumps", p->clumps, "Use this many 5-sphere clumps instead of spheres")->capture_default_str();
   pour->add_option("--settle", p->settle, "Simulated settling time before timing [s]")->capture_default_str();
@@ -274,6 +350,11 @@ void add_bench_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(1, 1000))->capture_default_str();
   pour->add_option("--bed", p->bed, "Checkpoint of the settled bed: loaded if it exists (skips the settling), "
                                     "else written after settling");
+  pour->add_option("--busy", p->busy, "Start this many busy-looping processes for the whole benchmark (a shared "
+                                      "machine: 1 on a 2-core machine is 'another process holds a core')")
+      ->check(CLI::Range(0, 256))->capture_default_str();
+  pour->add_flag("--whole", p->whole, "Time the pour from insertion (a factory rains the bodies in) for --steps steps, "
+                                      "once per thread count, instead of blocks on a settled bed (35000 steps: to rest)");
   pour->add_option("--json", p->json, "Write the rows as JSON");
   struct RenderArgs {
     long spheres = 1000000;

@@ -2,7 +2,6 @@
 // powderbench calibrate cohesion — the Cohesion number and its surface-energy scalings.
 #include <fmt/format.h>
 
-#include <thread>
 
 #include "commands.hpp"
 #include "pb/calibrate/calibration.hpp"
@@ -10,6 +9,7 @@
 #include "pb/calibrate/mpi_farm.hpp"
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
+#include "pb/core/threads.hpp"
 
 namespace pb::app {
 
@@ -53,8 +53,8 @@ void add_calibrate_command(CLI::App& app, Action& action) {
       if (a->config.empty()) throw Error("calibrate: give a CONFIG (or the subcommand cohesion)");
       const auto cfg = calibrate::read_calibration_config(a->config);
       calibrate::check_calibration(cfg);
-      const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-      if (static_cast<unsigned>(a->jobs * a->threads) > cores)
+      const int cores = available_cores();
+      if (a->jobs * a->threads > cores)
         log::warn("calibrate: --jobs {} × --threads {} exceeds the {} cores: runs will slow each other down", a->jobs,
                   a->threads, cores);
       if (a->dry_run) {

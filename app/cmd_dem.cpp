@@ -23,13 +23,14 @@ void add_dem_command(CLI::App& app, Action& action) {
   run->add_option("scenario", a->scenario, "Scenario file (YAML or JSON)");
   run->add_option("-o,--out", a->out, "Output folder (default: <scenario stem>_out)");
   run->add_option("--resume", a->resume, "Continue the run in this output folder from its checkpoint, bit for bit");
-  run->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(0, 1024));
+  run->add_option("--threads", a->threads, "OpenMP threads (default: the cores this process may use: affinity mask and cgroup CPU quota; OMP_NUM_THREADS overrides)")->check(CLI::Range(0, 1024));
   run->add_flag("--no-progress", a->no_progress, "No progress line");
   run->callback([&action, a] {
     action = [a] {
       if (a->threads > 0) omp_set_num_threads(a->threads);
       dem::RunOptions o;
       o.progress = !a->no_progress;
+      o.threads = a->threads;
       if (!a->resume.empty()) {
         o.resume = true;
         o.out_dir = a->resume;

@@ -86,27 +86,20 @@ void add_image_command(CLI::App& app, Action& action) {
       using namespace pb::imaging;
       const Image img = read_image(a->image);
       const auto info_path = a->render_info.empty() ? render_info_path(a->image) : std::filesystem::path(a->render_info);
-      nlohmann::json info = nlohmann::json::object();
-      if (std::filesystem::exists(info_path)) info = read_json_file(info_path);
+      RenderInfo info;
+      if (std::filesystem::exists(info_path)) info = read_render_info(info_path);
       else if (!a->render_info.empty()) throw Error(fmt::format("--render-info: {}: no such file", info_path.string()));
       ImageAnalysisOptions o;
-      if (!a->colours.empty()) {
-        o.classify.materials = parse_palette(a->colours, "--colours");
-      } else if (info.contains("colours")) {
-        for (const auto& [name, hex] : info["colours"].items())
-          o.classify.materials.push_back({name, parse_colour(hex.get<std::string>(), info_path.string())});
-      } else {
-        throw Error("image analyse: give --colours NAME=colour,… (no render description beside the image)");
-      }
-      o.classify.background = parse_colour(
-          !a->background.empty() ? a->background : info.value("background", std::string("#000000")), "--background");
+      if (!a->colours.empty()) o.classify.materials = parse_palette(a->colours, "--colours");
+      else if (!info.colours.empty()) o.classify.materials = info.colours;
+      else throw Error("image analyse: give --colours NAME=colour,… (no render description beside the image)");
+      o.classify.background = !a->background.empty() ? parse_colour(a->background, "--background")
+                                                     : info.background.value_or(Rgb{0, 0, 0});
       require(a->tolerance > 0 && std::isfinite(a->tolerance), "--tolerance: must be a positive ΔE");
       o.classify.tolerance = a->tolerance;
       if (!a->roi.empty()) o.classify.roi = parse_roi(a->roi);
       if (!a->mask.empty()) o.classify.mask = read_image(a->mask);
-      o.bins.px_per_mm = a->px_per_mm > 0                 ? a->px_per_mm
-                         : info.contains("mapping")       ? info["mapping"]["px_per_mm"].get<double>()
-                                                          : 0.0;
+      o.bins.px_per_mm = a->px_per_mm > 0 ? a->px_per_mm : info.px_per_mm;
       if (a->grid.empty() && !(o.bins.px_per_mm > 0))
         throw Error("image analyse: give --px-per-mm (the image's scale) or --grid ROWSxCOLS");
       o.bins.bin_mm = a->bin_mm;
@@ -116,12 +109,12 @@ void add_image_command(CLI::App& app, Action& action) {
       o.seed = a->seed;
       SphereTable table;
       if (!a->spheres.empty()) {
-        if (!info.contains("mapping"))
+        if (!info.mapping)
           throw Error(fmt::format("--spheres: needs the render description {} (written by `powderbench render`)",
                                   info_path.string()));
         table = read_sphere_table(a->spheres);
         o.spheres = &table;
-        o.mapping = view_mapping_from_json(info["mapping"], info_path.string());
+        o.mapping = info.mapping;
         if (!o.mapping->slab)
           log::warn("image analyse: the render had no --slab, so N per bin counts every particle behind the bin, not "
                     "only the visible ones; render with --slab 0:2mm for the front-layer analysis");

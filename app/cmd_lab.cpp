@@ -72,7 +72,7 @@ void add_lab_commands(CLI::App& app, Action& action) {
         ->check(CLI::Range(1, 1000))
         ->capture_default_str();
     cmd->add_option("--seed-offset", a->seed_offset, "Added to the config's seed")->check(CLI::NonNegativeNumber)->capture_default_str();
-    cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(0, 1024));
+    cmd->add_option("--threads", a->threads, "OpenMP threads (default: the cores this process may use: affinity mask and cgroup CPU quota; OMP_NUM_THREADS overrides)")->check(CLI::Range(0, 1024));
     cmd->add_flag("--no-progress", a->no_progress, "No progress line");
     if (kind == "heap" || kind == "pack") {
       cmd->add_flag("--resume", a->resume, "Continue the run in the output folder from its checkpoint, bit for bit "

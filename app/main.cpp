@@ -6,8 +6,11 @@
 #include "commands.hpp"
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
+#include "pb/core/threads.hpp"
 
 int main(int argc, char** argv) {
+  pb::use_short_openmp_spins(argv);
+  pb::use_available_cores();
   CLI::App app{
       "powderbench — segregation workbench for formulated powders (DEM).\n"
       "Subcommands: shape (STL -> sphere clump), grain (synthetic test grains), dem run (DEM engine),\n"

@@ -12,7 +12,8 @@ add_library(pb_core STATIC
   src/json_file.cpp
   src/config_node.cpp
   src/config_file.cpp
-  src/state_tables.cpp)
+  src/state_tables.cpp
+  src/threads.cpp)
 target_include_directories(pb_core PUBLIC include)
 target_link_libraries(pb_core PUBLIC fmt::fmt Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE pb_warnings assimp::assimp yaml-cpp OpenMP::OpenMP_CXX)

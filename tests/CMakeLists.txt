@@ -20,6 +20,7 @@ add_executable(pb_dem_tests
   dem/rotation_test.cpp
   dem/scenario_physics_test.cpp
   dem/engine_test.cpp
+  dem/checkpoint_test.cpp
   dem/scenario_file_test.cpp
   dem/cli_run_test.cpp
   dem/lab_measure_test.cpp

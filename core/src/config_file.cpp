@@ -11,20 +11,36 @@
 namespace pb {
 namespace {
 
-nlohmann::json to_json(const YAML::Node& n, const std::string& file) {
+/// Values a file may expand to: its own size in nodes (each takes at least a byte) plus room
+/// for ordinary anchors; nested aliases ("billion laughs") that would grow it exponentially
+/// stop here instead of filling the memory.
+struct NodeBudget {
+  long left;
+  const std::string& file;
+  void take() {
+    if (--left < 0)
+      throw Error(fmt::format("{}: expands to more values than a config of its size can hold (YAML aliases nested "
+                              "within aliases?)",
+                              file));
+  }
+};
+
+nlohmann::json to_json(const YAML::Node& n, NodeBudget& budget) {
+  budget.take();
+  const std::string& file = budget.file;
   if (n.IsMap()) {
     nlohmann::json j = nlohmann::json::object();
     for (const auto& kv : n) {
       const auto k = kv.first.as<std::string>();
       if (j.contains(k))
         throw Error(fmt::format("{}: line {}: duplicate key '{}'", file, kv.first.Mark().line + 1, k));
-      j[k] = to_json(kv.second, file);
+      j[k] = to_json(kv.second, budget);
     }
     return j;
   }
   if (n.IsSequence()) {
     nlohmann::json j = nlohmann::json::array();
-    for (const auto& e : n) j.push_back(to_json(e, file));
+    for (const auto& e : n) j.push_back(to_json(e, budget));
     return j;
   }
   if (!n.IsScalar() || n.IsNull()) return nullptr;
@@ -59,7 +75,9 @@ nlohmann::json read_config_file(const std::filesystem::path& path) {
   } catch (const YAML::ParserException& e) {
     throw Error(fmt::format("{}: line {}: {}", path.string(), e.mark.line + 1, e.msg));
   }
-  return to_json(root, path.string());
+  const std::string file = path.string();
+  NodeBudget budget{4 * static_cast<long>(std::filesystem::file_size(path, ec)) + 10000, file};
+  return to_json(root, budget);
 }
 
 }  // namespace pb

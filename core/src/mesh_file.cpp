@@ -10,7 +10,9 @@
 #include <cstdint>
 #include <cstring>
 #include <fmt/format.h>
+#include <cctype>
 #include <fstream>
+#include <sstream>
 
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
@@ -25,6 +27,50 @@ std::string first_line(const std::string& s) {
   return line.empty() ? "unknown error" : line;
 }
 
+/// Lower-case extension of `path` (".stl").
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+/// The element counts a PLY or OFF header declares must fit in the file: assimp reserves
+/// them before reading, so a 200-byte header claiming 10⁹ vertices would allocate gigabytes.
+/// Minimum bytes per element: ASCII "0 0 0\n" per vertex and "3 0 1 2\n" per face; binary
+/// three 1-byte coordinates and a 1-byte count plus three 1-byte indices.
+void check_declared_counts(const std::filesystem::path& path, const std::string& ext, std::uintmax_t size,
+                           const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  double vertices = 0, faces = 0;
+  bool ascii = true;
+  if (ext == ".ply") {
+    for (int lines = 0; std::getline(in, line) && lines < 10000; ++lines) {
+      std::istringstream ls(line);
+      std::string key, kind;
+      ls >> key;
+      if (key == "format") ascii = (ls >> kind, kind == "ascii");
+      double n = 0;
+      if (key == "element" && ls >> kind >> n) (kind == "vertex" ? vertices : kind == "face" ? faces : n) = n;
+      if (key == "end_header") break;
+    }
+  } else {  // OFF: "OFF" then "NV NF NE" (comments start with #)
+    while (std::getline(in, line) && (line.empty() || line[0] == '#' || line.rfind("OFF", 0) == 0)) {
+      if (line.rfind("OFF", 0) == 0 && line.size() > 3) {
+        line = line.substr(3);
+        break;
+      }
+    }
+    std::istringstream ls(line);
+    ls >> vertices >> faces;
+  }
+  const double need = ascii ? 6 * vertices + 8 * faces : 3 * vertices + 4 * faces;
+  if (vertices < 0 || faces < 0 || need > static_cast<double>(size))
+    throw Error(fmt::format("{}: '{}' declares {:.0f} vertices and {:.0f} faces, more than its {} bytes can hold "
+                            "(a damaged header?)",
+                            what, path.string(), vertices, faces, size));
+}
+
 TriMesh import_with_assimp(const std::filesystem::path& path, const std::string& what) {
   const std::string name = path.string();
   std::error_code ec;
@@ -32,8 +78,13 @@ TriMesh import_with_assimp(const std::filesystem::path& path, const std::string&
     throw Error(fmt::format("{}: '{}' does not exist", what, name));
   if (!std::filesystem::is_regular_file(path, ec))
     throw Error(fmt::format("{}: '{}' is not a regular file", what, name));
-  if (std::filesystem::file_size(path, ec) == 0)
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (size == 0)
     throw Error(fmt::format("{}: '{}' is empty (0 bytes)", what, name));
+  const std::string ext = lower_extension(path);
+  if (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".off")
+    throw Error(fmt::format("{}: '{}' is not a mesh file this reads (.stl, .obj, .ply or .off)", what, name));
+  if (ext == ".ply" || ext == ".off") check_declared_counts(path, ext, size, what);
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw Error(fmt::format("{}: cannot read '{}'", what, name));

@@ -79,15 +79,24 @@ RunStats execute(Simulation& sim, const RunOptions& opt) {
   const auto& dir = opt.out_dir;
   Writer w{sim, dir, {}};
   const double every = sc.output.every;
-  for (long k : existing_snapshots(dir)) w.pvd.emplace_back(every > 0 ? k * every : sc.duration, snapshot_name("spheres", k, "vtp"));
-  auto index_of = [&](double t) { return every > 0 ? static_cast<long>(std::floor(t / every + 1e-9)) : 0L; };
-  long next_snapshot = every > 0 ? index_of(sim.time()) + 1 : -1;
+  // The first grid point k·every not yet reached by the step test below (t >= k·every − dt/2):
+  // a checkpoint written at a snapshot's step comes after that snapshot.
+  auto next_on_grid = [&](double grid) {
+    long k = static_cast<long>(std::floor(sim.time() / grid)) - 1;
+    while (sim.time() >= k * grid - 0.5 * sim.dt()) ++k;
+    return std::max(k, 1L);
+  };
+  long next_snapshot = every > 0 ? next_on_grid(every) : -1;
+  // Frames a killed run wrote after its checkpoint are written again (the same state): list
+  // each once.
+  for (long k : existing_snapshots(dir))
+    if (every <= 0 || k < next_snapshot) w.pvd.emplace_back(every > 0 ? k * every : sc.duration, snapshot_name("spheres", k, "vtp"));
   if (!opt.resume && every > 0) {
     w.snapshot(0);
     next_snapshot = 1;
   }
   const double ck_every = sc.output.checkpoint_every;
-  long next_ck = ck_every > 0 ? static_cast<long>(std::floor(sim.time() / ck_every + 1e-9)) + 1 : -1;
+  long next_ck = ck_every > 0 ? next_on_grid(ck_every) : -1;
   const auto start = Clock::now();
   auto last_progress = start;
   const long steps0 = sim.stats().steps;
@@ -132,7 +141,18 @@ void prepare_dir(const std::filesystem::path& dir) {
 RunStats run_scenario(Scenario scenario, const RunOptions& options) {
   prepare_dir(options.out_dir);
   Simulation sim(std::move(scenario));
-  if (options.resume) sim.load_checkpoint(options.out_dir / "checkpoint.bin");
+  if (options.resume) {
+    const auto ck = options.out_dir / "checkpoint.bin";
+    choose_resume_threads(ck, options.threads, "dem");
+    sim.load_checkpoint(ck);
+    if (sim.time() >= sim.scenario().duration - 0.5 * sim.dt()) {
+      log::info("dem: the run in '{}' is already complete (t = {:.6g} s of duration {:.6g} s); to go further, raise "
+                "`duration` in {} and resume again",
+                options.out_dir.string(), sim.time(), sim.scenario().duration,
+                sim.scenario().source.empty() ? std::string("the scenario") : sim.scenario().source.string());
+      return sim.stats();
+    }
+  }
   return execute(sim, options);
 }
 

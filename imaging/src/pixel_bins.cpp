@@ -130,6 +130,9 @@ PixelBinGrid count_pixel_bins(const ClassMap& map, const BinOptions& o) {
     require(o.bin_mm > 0 && std::isfinite(o.bin_mm), "--bin-mm: give a positive bin size");
     box = bounding_box(false);
     bw = bh = g.bin_px = o.bin_mm * o.px_per_mm;
+    if (bw < 1)
+      throw Error(fmt::format("--bin-mm {}: a bin would be {:.3g} px, smaller than one pixel at {} px/mm", o.bin_mm, bw,
+                              o.px_per_mm));
     if (bw > box[2] - box[0] || bh > box[3] - box[1])
       throw Error(fmt::format("--bin-mm {}: a bin is {:.1f} px, larger than the image/ROI ({}×{} px at {} px/mm)",
                               o.bin_mm, bw, box[2] - box[0], box[3] - box[1], o.px_per_mm));

@@ -11,6 +11,7 @@
 
 #include "osmesa_renderer.hpp"
 #include "pb/core/error.hpp"
+#include "pb/core/json_file.hpp"
 #include "pb/core/parse_numbers.hpp"
 
 namespace pb::imaging {
@@ -100,6 +101,30 @@ ViewMapping view_mapping_from_json(const nlohmann::json& j, const std::string& w
   }
 }
 
+RenderInfo read_render_info(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const nlohmann::json j = read_json_file(path);
+  RenderInfo info;
+  std::string key;
+  try {
+    if (!j.is_object()) throw Error(fmt::format("{}: not a render description (not a JSON object)", file));
+    if (j.contains(key = "colours"))
+      for (const auto& [name, hex] : j.at(key).items())
+        info.colours.push_back({name, parse_colour(hex.get<std::string>(), fmt::format("{}: colours.{}", file, name))});
+    if (j.contains(key = "background")) info.background = parse_colour(j.at(key).get<std::string>(), file + ": background");
+    if (j.contains(key = "mapping")) {
+      const auto& m = j.at(key);
+      if (m.contains("px_per_mm")) info.px_per_mm = m.at("px_per_mm").get<double>();
+      if (!(info.px_per_mm >= 0) || !std::isfinite(info.px_per_mm))
+        throw Error(fmt::format("{}: mapping.px_per_mm must be a positive number", file));
+      if (m.contains("view")) info.mapping = view_mapping_from_json(m, file);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(fmt::format("{}: {}: wrong type ({})", file, key, e.what()));
+  }
+  return info;
+}
+
 RenderResult render_spheres(const SphereTable& table, const RenderOptions& o) {
   RenderResult res;
   ViewMapping m = parse_view(o.view);
@@ -133,10 +158,17 @@ RenderResult render_spheres(const SphereTable& table, const RenderOptions& o) {
   m.slab = o.slab;
   const double wu = umax - umin, wv = vmax - vmin;
   require(wu > 0 && wv > 0, "render: the window has zero width or height (all spheres in one line?)");
+  require(std::isfinite(wu) && std::isfinite(wv), "render: the spheres' extent is not finite (coordinates of ~1e300?)");
   if (o.px_per_m > 0) {
     m.px_per_m = o.px_per_m;
-    m.width = o.width > 0 ? o.width : static_cast<int>(std::ceil(wu * m.px_per_m - 1e-9));
-    m.height = o.height > 0 ? o.height : static_cast<int>(std::ceil(wv * m.px_per_m - 1e-9));
+    // In double first: a huge extent is refused here, not wrapped around as an int.
+    const double want_w = o.width > 0 ? o.width : std::ceil(wu * m.px_per_m - 1e-9);
+    const double want_h = o.height > 0 ? o.height : std::ceil(wv * m.px_per_m - 1e-9);
+    if (want_w > kMaxImageSide || want_h > kMaxImageSide)
+      throw Error(fmt::format("render: image size {:.0f}×{:.0f} px is outside 1–{} px per side (change --px-per-mm)", want_w,
+                              want_h, kMaxImageSide));
+    m.width = static_cast<int>(want_w);
+    m.height = static_cast<int>(want_h);
     m.u0 = umin;
     m.v_top = vmax;
   } else {
@@ -147,9 +179,11 @@ RenderResult render_spheres(const SphereTable& table, const RenderOptions& o) {
     m.u0 = 0.5 * (umin + umax) - 0.5 * o.width / m.px_per_m;
     m.v_top = 0.5 * (vmin + vmax) + 0.5 * o.height / m.px_per_m;
   }
-  if (m.width < 1 || m.height < 1 || m.width > kMaxImageSide || m.height > kMaxImageSide)
-    throw Error(fmt::format("render: image size {}×{} px is outside 1–{} px per side (change --px-per-mm)", m.width,
-                            m.height, kMaxImageSide));
+  if (m.width < 1 || m.height < 1 || m.width > kMaxImageSide || m.height > kMaxImageSide ||
+      static_cast<double>(m.width) * m.height > kMaxImagePixels)
+    throw Error(fmt::format("render: image size {}×{} px is outside 1–{} px per side or above {:.0f} megapixels (change "
+                            "--px-per-mm)",
+                            m.width, m.height, kMaxImageSide, kMaxImagePixels / 1e6));
 
   // Colours per material index of the table.
   for (std::size_t i = 0; i < table.materials.size(); ++i) {

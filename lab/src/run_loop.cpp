@@ -44,6 +44,7 @@ nlohmann::json resume_lab_run(Simulation& sim, const RunControl& rc, const std::
   const auto ck = *rc.out_dir / "checkpoint.bin", state = *rc.out_dir / (kind + "_state.json");
   if (!std::filesystem::exists(ck) || !std::filesystem::exists(state))
     throw Error(fmt::format("{}: --resume: no checkpoint.bin and {}_state.json in {}", kind, kind, rc.out_dir->string()));
+  dem::choose_resume_threads(ck, rc.threads, kind);
   sim.load_checkpoint(ck);
   nlohmann::json st = read_json_file(state);
   if (!st.contains("time") || !st["time"].is_number() || st["time"].get<double>() != sim.time())

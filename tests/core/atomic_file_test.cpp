@@ -1,6 +1,7 @@
 #include "pb/core/atomic_file.hpp"
 
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include "pb/core/error.hpp"
 #include "pb/core/units.hpp"
@@ -30,6 +31,18 @@ TEST(AtomicFile, FailedWriterKeepsOldFileAndRemovesTemporary) {
                pb::Error);
   EXPECT_EQ(pb::test::read_text(dir / "a.txt"), "old");
   EXPECT_EQ(entries(dir.path()), 1u);
+}
+
+TEST(AtomicFile, TemporariesOfDeadWritersAreRemovedOthersKept) {
+  pb::test::TempDir dir;
+  pb::test::write_text(dir / ".ck.tmp999999999-3.bin", "killed mid-write");           // no such process
+  const std::string live = fmt::format(".ck.tmp{}-0.bin", 1);                        // init: alive
+  pb::test::write_text(dir / live, "a write in flight");
+  pb::test::write_text(dir / "notes.tmp999999999-1", "not a temporary sibling");      // no leading dot
+  pb::write_file_atomic(dir / "a.txt", "new");
+  EXPECT_FALSE(std::filesystem::exists(dir / ".ck.tmp999999999-3.bin"));
+  EXPECT_TRUE(std::filesystem::exists(dir / live));
+  EXPECT_TRUE(std::filesystem::exists(dir / "notes.tmp999999999-1"));
 }
 
 TEST(AtomicFile, MissingDirectoryIsAClearError) {

@@ -74,6 +74,46 @@ TEST(DemCli, ResumedRunEqualsTheUninterruptedOne) {
   EXPECT_EQ(read_text(dir / "whole" / "particles_000003.csv"), read_text(dir / "split" / "particles_000003.csv"));
 }
 
+/// DataSet file names of a .pvd.
+std::vector<std::string> pvd_files(const std::string& pvd) {
+  std::vector<std::string> out;
+  static const std::regex re("file=\"([^\"]+)\"");
+  for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), re); it != std::sregex_iterator(); ++it) out.push_back((*it)[1]);
+  return out;
+}
+
+// The split run ends on a snapshot's step a little before its grid time (t = n dt with
+// 0.02 / dt = 6451.3: n = 6451), so the snapshot and then the checkpoint are written at that
+// step; the resume must neither write that snapshot again one step late nor list it twice.
+TEST(DemCli, AResumeListsEachFrameOnceAndClearsOrphanedTemporaries) {
+  pb::test::TempDir dir;
+  auto text = [](double duration) {
+    return std::regex_replace(scenario(duration), std::regex(R"(time_step: \{rayleigh_fraction: 0.2\})"),
+                              "time_step: 3.1001503572923286e-06");  // 0.02 / 6451.3
+  };
+  write_text(dir / "whole.yaml", text(0.03));
+  ASSERT_EQ(run_cli("dem run " + (dir / "whole.yaml").string() + " -o " + (dir / "whole").string()), 0);
+  write_text(dir / "split.yaml", text(0.02));
+  ASSERT_EQ(run_cli("dem run " + (dir / "split.yaml").string() + " -o " + (dir / "split").string()), 0);
+  // A write killed before its rename, by a process that is gone.
+  const auto orphan = dir / "split" / ".checkpoint.tmp999999999-0.bin";
+  write_text(orphan, "half a checkpoint");
+  write_text(dir / "split.yaml", text(0.03));
+  std::string err;
+  ASSERT_EQ(run_cli("dem run --resume " + (dir / "split").string(), &err), 0) << err;
+  EXPECT_FALSE(std::filesystem::exists(orphan));
+  const auto files = pvd_files(read_text(dir / "split" / "spheres.pvd"));
+  EXPECT_EQ(files, pvd_files(read_text(dir / "whole" / "spheres.pvd")));
+  EXPECT_EQ(files.size(), 4u);  // t = 0, 0.01, 0.02, 0.03, each once
+  for (const char* f : {"particles_000002.csv", "particles_000003.csv", "particles_final.csv"})
+    EXPECT_EQ(read_text(dir / "whole" / f), read_text(dir / "split" / f)) << f;
+  // Resuming a finished run says so and changes nothing.
+  const std::string before = read_text(dir / "split" / "particles_final.csv");
+  ASSERT_EQ(run_cli("dem run --resume " + (dir / "split").string(), &err), 0) << err;
+  EXPECT_NE(err.find("already complete"), std::string::npos) << err;
+  EXPECT_EQ(read_text(dir / "split" / "particles_final.csv"), before);
+}
+
 TEST(DemCli, BadScenarioFailsWithOneLineAndWritesNothing) {
   pb::test::TempDir dir;
   write_text(dir / "bad.yaml", scenario(0.01) + "colour: blue\n");

@@ -126,6 +126,31 @@ TEST(PixelAnalysis, BadInputsAreClearErrors) {
   EXPECT_EQ(parse_colour("white", "x"), (Rgb{255, 255, 255}));
 }
 
+// Tiny files whose headers claim gigapixels, and formats stb would decode but we do not read.
+TEST(PixelAnalysis, ImageHeadersAreCheckedBeforeDecoding) {
+  test::TempDir dir;
+  auto error_of = [](const std::filesystem::path& p) {
+    try {
+      read_image(p);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::string bmp = "BM";
+  bmp.resize(54, '\0');
+  test::write_text(dir / "tiny.bmp", bmp);
+  EXPECT_NE(error_of(dir / "tiny.bmp").find("tiny.bmp: not a PNG or JPEG"), std::string::npos);
+  test::write_text(dir / "tiny.ppm", "P6\n60000 60000\n255\n");
+  EXPECT_NE(error_of(dir / "tiny.ppm").find("not a PNG or JPEG"), std::string::npos);
+  // A PNG signature and an IHDR chunk for 12000 × 12000 RGB pixels (432 MB), and nothing else.
+  const unsigned char png[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
+                               0, 0, 0x2E, 0xE0, 0, 0, 0x2E, 0xE0, 8, 2, 0, 0, 0, 0, 0, 0, 0};
+  test::write_text(dir / "huge.png", std::string(reinterpret_cast<const char*>(png), sizeof png));
+  const std::string e = error_of(dir / "huge.png");
+  EXPECT_NE(e.find("12000 × 12000 pixels is more than the 100 megapixels"), std::string::npos) << e;
+}
+
 TEST(PixelAnalysis, CliReportsBadInputOnOneLine) {
   test::TempDir dir;
   write_png(dir / "bins.png", known_bins_image(kBlue12));
@@ -134,7 +159,9 @@ TEST(PixelAnalysis, CliReportsBadInputOnOneLine) {
   const std::string img = (dir / "bins.png").string(), cols = " --colours BP=#f2f2f2,TAED=#1f4fd1 --px-per-mm 10";
   std::string err;
   EXPECT_EQ(test::run_cli("image analyse " + (dir / "broken.png").string() + cols, &err), 1);
-  EXPECT_NE(err.find("broken.png: cannot read the image"), std::string::npos) << err;
+  EXPECT_NE(err.find("broken.png: not a PNG or JPEG file"), std::string::npos) << err;
+  EXPECT_EQ(test::run_cli("image analyse " + img + cols + " --bin-mm 1e-9", &err), 1);
+  EXPECT_NE(err.find("smaller than one pixel"), std::string::npos) << err;
   EXPECT_EQ(test::run_cli("image analyse " + img + " --colours BP=snow-white --px-per-mm 10", &err), 1);
   EXPECT_NE(err.find("unknown colour 'snow-white'"), std::string::npos) << err;
   EXPECT_EQ(test::run_cli("image analyse " + img + cols + " --bin-mm 40", &err), 1);

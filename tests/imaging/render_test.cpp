@@ -7,6 +7,7 @@
 
 #include <numbers>
 
+#include "pb/core/error.hpp"
 #include "pb/imaging/image_analysis.hpp"
 #include "pb/imaging/render.hpp"
 #include "support/temp_dir.hpp"
@@ -33,6 +34,27 @@ RenderOptions id_options(double px_per_mm) {
   o.colours = {{"BP", kWhite}, {"TAED", kBlue}, {"EP", kRed}};
   o.background = kBlack;
   return o;
+}
+
+TEST(Render, ExtentsAndDescriptionsThatCannotBeRenderedAreErrors) {
+  SphereTable t;
+  t.materials = {"BP"};
+  t.spheres.push_back({0, 0, Eigen::Vector3d(0, 0, 0), 1e-3});
+  t.spheres.push_back({1, 0, Eigen::Vector3d(1e300, 0, 1e300), 1e-3});
+  try {
+    render_spheres(t, id_options(10));
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("outside 1–16384 px per side"), std::string::npos) << e.what();
+  }
+  test::TempDir dir;
+  test::write_text(dir / "a.render.json", R"({"colours": {"BP": 7}})");
+  try {
+    read_render_info(dir / "a.render.json");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("a.render.json: colours: wrong type"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Render, LatticeIdImageHasExactColoursAndProjectedAreas) {

@@ -1,5 +1,6 @@
 // ConfigNode: typed reads with errors that name the file and key path.
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include "pb/core/config_node.hpp"
 #include "pb/core/error.hpp"
@@ -41,6 +42,18 @@ TEST(ConfigNode, FileErrorsAreOneLine) {
   EXPECT_NE(error_of([&] { read_config_file(dir / "bad.yaml"); }).find("bad.yaml: line"), std::string::npos);
   EXPECT_NE(error_of([&] { read_config_file(dir.path()); }).find("is a folder"), std::string::npos);
   EXPECT_NE(error_of([&] { read_config_file(dir / "none.yaml"); }).find("cannot read"), std::string::npos);
+  // "Billion laughs": nine levels of nine aliases, 9⁹ values from 400 bytes.
+  std::string bomb = "a: &a [x, x, x, x, x, x, x, x, x]\n";
+  for (char c = 'b'; c <= 'i'; ++c) {
+    const char p = static_cast<char>(c - 1);
+    bomb += fmt::format("{0}: &{0} [*{1}, *{1}, *{1}, *{1}, *{1}, *{1}, *{1}, *{1}, *{1}]\n", c, p);
+  }
+  test::write_text(dir / "bomb.yaml", bomb);
+  EXPECT_NE(error_of([&] { read_config_file(dir / "bomb.yaml"); }).find("bomb.yaml: expands to more values"),
+            std::string::npos);
+  // Ordinary anchors are fine.
+  test::write_text(dir / "anchors.yaml", "glass: &g {density: 2500}\nbeads: *g\nbig: *g\n");
+  EXPECT_EQ(read_config_file(dir / "anchors.yaml")["big"]["density"], 2500);
 }
 
 }  // namespace

@@ -84,6 +84,27 @@ TEST(MeshInput, MissingEmptyAndNonMeshFiles) {
   expect_load_error(dir / "text.stl", "text.stl");
 }
 
+// Headers that claim more than the file holds are refused before anything is allocated
+// (assimp reserves the declared counts), and only the mesh formats meant are read.
+TEST(MeshInput, HeadersClaimingMoreThanTheFileAndOtherFormats) {
+  TempDir dir;
+  pb::test::write_text(dir / "bomb.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\n"
+                                         "property float x\nproperty float y\nproperty float z\nelement face 1\n"
+                                         "property list uchar int vertex_indices\nend_header\n");
+  expect_load_error(dir / "bomb.ply", "declares 1000000000 vertices");
+  pb::test::write_text(dir / "bomb.off", "OFF\n500000000 2 0\n0 0 0\n");
+  expect_load_error(dir / "bomb.off", "declares 500000000 vertices");
+  pb::test::write_text(dir / "scene.dae", "<COLLADA/>");
+  expect_load_error(dir / "scene.dae", "not a mesh file this reads");
+  // A well-formed PLY still loads.
+  std::string ply = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                    "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
+                    "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  pb::test::write_text(dir / "tet.ply", ply);
+  MeshLoadOptions o;
+  EXPECT_NEAR(mesh_mass_properties(load_mesh(dir / "tet.ply", o)).volume, 1e-9 / 6, 1e-15);
+}
+
 TEST(MeshInput, TruncatedBinaryStl) {
   TempDir dir;
   TriMesh g = make_test_grain("sphere", 2000);

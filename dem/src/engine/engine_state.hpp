@@ -142,11 +142,11 @@ struct Simulation::Impl {
   std::size_t contacts = 0;
   /// Thread t's mark: the force pass whose contacts it has finished writing to tf[t], tt[t].
   struct alignas(64) DoneMark {
-    std::atomic<long> pass{0};
+    std::atomic<int> pass{0};  ///< the force pass number, modulo 2³²
   };
   std::unique_ptr<DoneMark[]> contacts_done;
   int contacts_done_size = 0;
-  long force_pass = 0;
+  int force_pass = 0;
   /// The contact loop's shares: thread t evaluates the pairs and walls of elements
   /// [first[t], first[t+1]) and writes forces to elements [first[t], written_end[t]) only
   /// (its own and their partners j > i), so it clears and the reduction reads just those.
@@ -286,9 +286,13 @@ struct Simulation::Impl {
   }
 
   /// Waits until `mark` (another thread's) holds `pass`: spinning, then yielding the core.
-  static void wait_for_mark(const std::atomic<long>& mark, long pass) {
-    for (int spin = 0; mark.load(std::memory_order_acquire) != pass; ++spin)
-      if (spin >= 256) std::this_thread::yield();
+  /// A short spin, then a futex sleep (std::atomic::wait): a waiting thread gives its core
+  /// back to a preempted partner instead of yielding in a loop on it.
+  static void wait_for_mark(const std::atomic<int>& mark, int pass) {
+    for (int spin = 0; spin < 256; ++spin)
+      if (mark.load(std::memory_order_acquire) == pass) return;
+    for (int seen = mark.load(std::memory_order_acquire); seen != pass; seen = mark.load(std::memory_order_acquire))
+      mark.wait(seen, std::memory_order_acquire);
   }
 
   /// Σ over the threads that wrote element k of buf[thread][k], in thread order.

@@ -43,7 +43,7 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
     contacts_done = std::make_unique<DoneMark[]>(threads);
     contacts_done_size = threads;
   }
-  const long pass = ++force_pass;
+  const int pass = force_pass = static_cast<int>(static_cast<unsigned>(force_pass) + 1u);  // wraps, never UB
   std::size_t n_contacts = 0;
   double worst = 0.0, kinetic = 0.0;
 #pragma omp parallel reduction(+ : n_contacts, kinetic) reduction(max : worst) if (parallel)
@@ -64,6 +64,7 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
     plane_contacts(begin, end, sink, *wall_batches[tid]);
     mesh_contacts(begin, end, sink, *wall_batches[tid], touches, memory);
     contacts_done[tid].pass.store(pass, std::memory_order_release);
+    contacts_done[tid].pass.notify_all();
     n_contacts += sink.contacts;
     worst = std::max(worst, sink.worst);
     // Per body, in a fixed order over threads: gravity + Σ element forces, and the

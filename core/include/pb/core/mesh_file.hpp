@@ -1,5 +1,5 @@
 #pragma once
-/// Triangle-mesh files through assimp (STL ascii/binary and the other formats it reads).
+/// Triangle-mesh files through assimp: STL (ascii/binary), OBJ, PLY and OFF; no other format.
 #include <filesystem>
 #include <string>
 

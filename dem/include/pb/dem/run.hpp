@@ -12,6 +12,7 @@ struct RunOptions {
   std::filesystem::path out_dir;
   bool resume = false;    ///< continue from out_dir/checkpoint.bin
   bool progress = true;   ///< progress line on stderr
+  int threads = 0;        ///< as chosen by --threads (0: none; a resume then uses the checkpoint's)
 };
 
 /// Runs `scenario_file` to its duration. With resume, the scenario recorded in

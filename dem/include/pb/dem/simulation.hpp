@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "pb/dem/scenario.hpp"
@@ -80,14 +81,26 @@ class Simulation {
   /// Adds a body now (used by tests and lab tests); returns its index.
   int add_particle(const Particle& p);
 
-  /// Complete state for a bit-for-bit resume, written atomically.
+  /// Complete state for a bit-for-bit resume, written atomically, with a checksum, the
+  /// fingerprint of the scenario and the thread count.
   void save_checkpoint(const std::filesystem::path& path) const;
-  /// Restores a checkpoint made from the same scenario.
+  /// Restores a checkpoint made from the same scenario (same materials, shapes, walls,
+  /// factories, initial bodies; the duration and outputs may differ). A damaged, truncated
+  /// or foreign file is a pb::Error naming it; after one, this simulation must not be used.
   void load_checkpoint(const std::filesystem::path& path);
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The OpenMP team size of the run that wrote a checkpoint (its force sums' order: a resume
+/// on another count goes on, but not bit for bit).
+int checkpoint_threads(const std::filesystem::path& checkpoint);
+
+/// Before a resume: with `requested` = 0 (no --threads) the run goes on with the
+/// checkpoint's thread count (omp_set_num_threads); with another count it warns that the
+/// result will not be bit for bit. `who` starts the message.
+void choose_resume_threads(const std::filesystem::path& checkpoint, int requested, const std::string& who);
 
 }  // namespace pb::dem

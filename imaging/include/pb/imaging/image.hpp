@@ -26,8 +26,11 @@ struct Image {
   }
 };
 
-/// Reads a PNG or JPEG (any format stb_image reads) as RGB. Throws pb::Error naming the file.
+/// Reads a PNG or JPEG (by its first bytes; no other format) as RGB, up to kMaxImagePixels.
+/// Throws pb::Error naming the file.
 Image read_image(const std::filesystem::path& path);
+/// The largest image read_image decodes (a 100-megapixel camera's photo; 300 MB as RGB).
+inline constexpr double kMaxImagePixels = 1.0e8;
 
 /// Writes a PNG atomically.
 void write_png(const std::filesystem::path& path, const Image& image);

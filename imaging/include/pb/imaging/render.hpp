@@ -4,7 +4,9 @@
 /// pixel is exactly one class; `shaded` is a lit presentation image.
 #include <Eigen/Geometry>
 #include <nlohmann/json_fwd.hpp>
+#include <filesystem>
 #include <optional>
+#include <vector>
 #include <string>
 
 #include "pb/imaging/colour.hpp"
@@ -39,6 +41,17 @@ ViewMapping parse_view(const std::string& text);
 
 nlohmann::json to_json(const ViewMapping& m);
 ViewMapping view_mapping_from_json(const nlohmann::json& j, const std::string& what);
+
+/// What `render` writes beside its image (<stem>.render.json), as `image analyse` reads it.
+struct RenderInfo {
+  std::vector<PaletteEntry> colours;   ///< material colours, in the file's order
+  std::optional<Rgb> background;
+  double px_per_mm = 0.0;              ///< 0: none recorded
+  std::optional<ViewMapping> mapping;  ///< the camera, for sphere counts behind each bin
+};
+/// Reads a render description; a missing key is simply absent, a wrong type or value is a
+/// pb::Error naming the file and the key.
+RenderInfo read_render_info(const std::filesystem::path& path);
 
 enum class RenderMode { id, shaded };
 
