@@ -2,6 +2,7 @@ add_library(pb_dem STATIC
   src/materials.cpp
   src/jkr.cpp
   src/scenario.cpp
+  src/size_distribution.cpp
   src/scenario/scenario_includes.cpp
   src/scenario/read_scenario.cpp
   src/scenario/read_materials.cpp

@@ -21,6 +21,7 @@ add_executable(pb_dem_tests
   dem/scenario_physics_test.cpp
   dem/engine_test.cpp
   dem/checkpoint_test.cpp
+  dem/size_distribution_test.cpp
   dem/scenario_file_test.cpp
   dem/cli_run_test.cpp
   dem/lab_measure_test.cpp

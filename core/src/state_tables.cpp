@@ -16,6 +16,7 @@ std::vector<ParticleRow> read_particles_table(const std::filesystem::path& path)
   std::vector<int> c;
   for (const char* name : cols) c.push_back(t.column(name));
   const int cm = t.has_column("mass") ? t.column("mass") : -1;
+  const int cs = t.has_column("scale") ? t.column("scale") : -1;
   std::vector<ParticleRow> out(t.rows());
   for (std::size_t r = 0; r < t.rows(); ++r) {
     auto& p = out[r];
@@ -31,6 +32,9 @@ std::vector<ParticleRow> read_particles_table(const std::filesystem::path& path)
     p.v = {t.number(r, c[10]), t.number(r, c[11]), t.number(r, c[12])};
     p.w = {t.number(r, c[13]), t.number(r, c[14]), t.number(r, c[15])};
     p.mass = cm >= 0 ? t.number(r, cm) : std::numeric_limits<double>::quiet_NaN();
+    p.scale = cs >= 0 ? t.number(r, cs) : 1.0;
+    if (!(p.scale > 0) || !std::isfinite(p.scale))
+      throw Error(fmt::format("{}: row {}: scale must be a positive number", path.string(), r + 2));
   }
   if (out.empty()) throw Error(fmt::format("{}: no particles", path.string()));
   return out;

@@ -14,10 +14,10 @@ void write_particles_csv(const std::filesystem::path& path, const Simulation& si
     os << state::kParticlesHeader << "\n";
     for (std::size_t i = 0; i < b.size(); ++i) {
       const auto& q = b.q[i];
-      os << fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}\n",
+      os << fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.17g}\n",
                         b.id[i], sc.shapes[b.shape[i]].name, sc.materials.material(b.material[i]).name, b.x[i].x(),
                         b.x[i].y(), b.x[i].z(), q.w(), q.x(), q.y(), q.z(), b.v[i].x(), b.v[i].y(), b.v[i].z(),
-                        b.omega[i].x(), b.omega[i].y(), b.omega[i].z(), b.mass[i]);
+                        b.omega[i].x(), b.omega[i].y(), b.omega[i].z(), b.mass[i], b.scale[i]);
     }
   });
 }

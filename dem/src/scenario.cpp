@@ -67,18 +67,52 @@ double rayleigh_time(double radius, const Material& m) {
   return std::numbers::pi * radius * std::sqrt(m.density / m.shear_modulus) / (0.1631 * m.poisson + 0.8766);
 }
 
+namespace {
+
+/// The extreme scales of each shape's bodies: [smallest, largest] over its particles and
+/// factories (a shape no body uses yet: 1, as bodies added later are).
+std::vector<std::array<double, 2>> scale_range(const Scenario& s) {
+  std::vector<std::array<double, 2>> r(s.shapes.size(), {1e300, 0.0});
+  auto take = [&](int shape, double lo, double hi) {
+    if (shape < 0 || shape >= static_cast<int>(r.size())) return;
+    r[shape][0] = std::min(r[shape][0], lo);
+    r[shape][1] = std::max(r[shape][1], hi);
+  };
+  for (const auto& p : s.particles) take(p.shape, p.scale, p.scale);
+  for (const auto& f : s.factories) take(f.shape, f.size.lowest(), f.size.highest());
+  for (auto& x : r)
+    if (x[1] == 0.0) x = {1.0, 1.0};
+  return r;
+}
+
+}  // namespace
+
+double largest_element_radius(const Scenario& s) {
+  const auto range = scale_range(s);
+  double r = 0.0;
+  for (std::size_t k = 0; k < s.shapes.size(); ++k) r = std::max(r, s.shapes[k].max_radius() * std::max(1.0, range[k][1]));
+  return r;
+}
+
+double smallest_element_radius(const Scenario& s) {
+  const auto range = scale_range(s);
+  double r = 1e300;
+  for (std::size_t k = 0; k < s.shapes.size(); ++k) r = std::min(r, s.shapes[k].min_radius() * range[k][0]);
+  return r;
+}
+
 double resolve_time_step(const Scenario& s) {
   if (s.time_step > 0.0) return s.time_step;
   double tr = 1e300;
   std::vector<char> used_pair(s.shapes.size() * s.materials.size(), 0);
-  auto consider = [&](int shape, int mat) {
-    tr = std::min(tr, rayleigh_time(s.shapes[shape].min_radius(), s.materials.material(mat)));
+  auto consider = [&](int shape, int mat, double scale) {
+    tr = std::min(tr, rayleigh_time(s.shapes[shape].min_radius() * scale, s.materials.material(mat)));
   };
-  for (const auto& p : s.particles) consider(p.shape, p.material);
-  for (const auto& f : s.factories) consider(f.shape, f.material);
+  for (const auto& p : s.particles) consider(p.shape, p.material, p.scale);
+  for (const auto& f : s.factories) consider(f.shape, f.material, f.size.lowest());
   if (tr == 1e300)
     for (std::size_t sh = 0; sh < s.shapes.size(); ++sh)
-      for (std::size_t m = 0; m < s.materials.size(); ++m) consider(static_cast<int>(sh), static_cast<int>(m));
+      for (std::size_t m = 0; m < s.materials.size(); ++m) consider(static_cast<int>(sh), static_cast<int>(m), 1.0);
   return s.rayleigh_fraction * tr;
 }
 
@@ -112,7 +146,12 @@ void Scenario::check() const {
       fail(fmt::format("factories[{}]: give count > 0, or mass_rate > 0 and total_mass > 0", i));
     if (!(f.region_max.array() > f.region_min.array()).all())
       fail(fmt::format("factories[{}].region: box max must exceed min on every axis", i));
+    if (!(f.size.lowest() > 0) || !std::isfinite(f.size.highest()))
+      fail(fmt::format("factories[{}].size: scales must be positive and finite", i));
   }
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    if (!(particles[i].scale > 0) || !std::isfinite(particles[i].scale))
+      fail(fmt::format("particles[{}].scale must be positive and finite", i));
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const auto& wall = walls[w];
     if (wall.kind == Wall::Kind::plane && !(wall.normal.norm() > 0)) fail(fmt::format("walls[{}].plane.normal must be non-zero", w));

@@ -21,8 +21,8 @@ void Simulation::Impl::setup() {
   sc.check();
   dt = resolve_time_step(sc);
   rng.seed(sc.seed);
-  double rmax = 0.0, jkr = 0.0;
-  for (const auto& s : sc.shapes) rmax = std::max(rmax, s.max_radius());
+  const double rmax = largest_element_radius(sc);
+  double jkr = 0.0;
   for (std::size_t a = 0; a < sc.materials.size(); ++a)
     for (std::size_t c = 0; c < sc.materials.size(); ++c)
       if (sc.materials.has_pair(a, c) && sc.materials.law(a, c).gamma > 0.0) {
@@ -70,18 +70,20 @@ int Simulation::Impl::append_body(const Particle& p) {
   b.x.push_back(p.position);
   b.v.push_back(p.velocity);
   b.q.push_back(p.orientation.normalized());
-  b.mass.push_back(rho * s.volume);
-  b.inertia.push_back(rho * s.inertia);
+  const double sc3 = p.scale * p.scale * p.scale;
+  b.scale.push_back(p.scale);
+  b.mass.push_back(rho * s.volume * sc3);
+  b.inertia.push_back(rho * s.inertia * (sc3 * p.scale * p.scale));
   const Eigen::Matrix3d R = b.q.back().toRotationMatrix();
   b.omega.push_back(p.angular_velocity);
-  b.L.push_back(R * (rho * s.inertia).asDiagonal() * R.transpose() * p.angular_velocity);
+  b.L.push_back(R * b.inertia.back().asDiagonal() * R.transpose() * p.angular_velocity);
   b.force.push_back(b.mass.back() * sc.gravity);
   b.torque.push_back(Eigen::Vector3d::Zero());
   body_first.push_back(static_cast<int>(e.size()));
   for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k) {
     e.body.push_back(static_cast<int>(b.size()) - 1);
-    e.x.push_back(p.position + R * s.spheres[k].centre);
-    e.r.push_back(s.spheres[k].radius);
+    e.x.push_back(p.position + R * (s.spheres[k].centre * p.scale));
+    e.r.push_back(s.spheres[k].radius * p.scale);
     e_local.push_back(k);
     plane_history.insert(plane_history.end(), planes.size(), ContactHistory{});
     plane_active.insert(plane_active.end(), planes.size(), 0);
@@ -111,6 +113,7 @@ void Simulation::Impl::remove_bodies(const std::vector<char>& gone) {
   compact(b.id, keep_body);
   compact(b.q, keep_body);
   compact(b.mass, keep_body);
+  compact(b.scale, keep_body);
   compact(body_first, keep_body);
   compact(e.body, keep_elem);
   compact(e.x, keep_elem);
@@ -192,9 +195,9 @@ void Simulation::Impl::remove_escaped() {
 }
 
 double Simulation::Impl::energy_scale() const {
-  double m = 0.0, v2 = 0.0, rmax = 0.0;
+  double m = 0.0, v2 = 0.0;
+  const double rmax = largest_element_radius(sc);
   for (double x : b.mass) m += x;
-  for (const auto& sh : sc.shapes) rmax = std::max(rmax, sh.max_radius());
   for (const auto& p : sc.particles) v2 = std::max(v2, p.velocity.squaredNorm());
   for (const auto& f : sc.factories) v2 = std::max(v2, f.velocity.squaredNorm());
   for (const auto& w : sc.walls) {
@@ -264,8 +267,7 @@ bool Simulation::factories_done() const {
     if (fd.count_mode()) {
       if (st.inserted < fd.count) return false;
     } else {
-      const double body_mass = sc.materials.material(fd.material).density * sc.shapes[fd.shape].volume;
-      if (st.mass + body_mass <= fd.total_mass * (1 + 1e-9)) return false;
+      if (st.mass + impl_->next_body_mass(f) <= fd.total_mass * (1 + 1e-9)) return false;
     }
   }
   return true;

@@ -15,6 +15,7 @@ std::vector<Particle> read_particles_csv(const std::filesystem::path& path, cons
     out[r].shape = s.shape_index(rows[r].shape);
     if (out[r].shape < 0) throw Error(fmt::format("{}: shape '{}' is not defined in the config", where, rows[r].shape));
     out[r].material = s.materials.index(rows[r].material, where);
+    out[r].scale = rows[r].scale;
     out[r].position = rows[r].x;
     out[r].orientation = rows[r].q;
     out[r].velocity = rows[r].v;

@@ -47,11 +47,7 @@ void scale_shapes(Scenario& s, double scale) {
   for (auto& sh : s.shapes) scale_shape(sh, scale);
 }
 
-double largest_element_diameter(const Scenario& s) {
-  double d = 0;
-  for (const auto& sh : s.shapes) d = std::max(d, 2 * sh.max_radius());
-  return d;
-}
+double largest_element_diameter(const Scenario& s) { return 2 * dem::largest_element_radius(s); }
 
 ElementData element_data(const Simulation& sim) {
   const auto& sc = sim.scenario();
@@ -65,10 +61,11 @@ ElementData element_data(const Simulation& sim) {
   for (std::size_t k = 0; k < e.size(); ++k) {
     const int body = e.body[k];
     const int shape = b.shape[body];
-    const double share = e.r[k] * e.r[k] * e.r[k] / r3_sum[shape];
+    const double s = b.scale[body], r = e.r[k] / s;  // as in the shape
+    const double share = r * r * r / r3_sum[shape];
     d.spheres.push_back({e.x[k], e.r[k]});
     d.mass.push_back(b.mass[body] * share);
-    d.volume.push_back(sc.shapes[shape].volume * share);
+    d.volume.push_back(sc.shapes[shape].volume * s * s * s * share);
   }
   return d;
 }
@@ -79,6 +76,7 @@ std::vector<Particle> particles_of(const Simulation& sim) {
   for (std::size_t i = 0; i < b.size(); ++i) {
     out[i].shape = b.shape[i];
     out[i].material = b.material[i];
+    out[i].scale = b.scale[i];
     out[i].position = b.x[i];
     out[i].velocity = b.v[i];
     out[i].angular_velocity = b.omega[i];

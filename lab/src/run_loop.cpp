@@ -63,7 +63,8 @@ double fed_fraction(const Simulation& sim) {
   double want = 0, have = 0;
   for (std::size_t k = 0; k < f.size(); ++k) {
     if (f[k].count_mode()) {
-      const double m = sim.scenario().materials.material(f[k].material).density * sim.scenario().shapes[f[k].shape].volume;
+      const double m = sim.scenario().materials.material(f[k].material).density * sim.scenario().shapes[f[k].shape].volume *
+                       f[k].size.mean_cube();
       want += f[k].count * m;
     } else {
       want += f[k].total_mass;

@@ -48,7 +48,7 @@ TEST(DemCli, RunWritesEveryOutput) {
   EXPECT_EQ(summary["spheres"], 80);
   EXPECT_GT(double(summary["sphere_steps_per_s"]), 0.0);
   const std::string csv = read_text(dir / "out" / "particles_final.csv");
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass,scale");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 61);
   vtkNew<vtkXMLPolyDataReader> reader;
   reader->SetFileName((dir / "out" / "spheres_final.vtp").c_str());

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -168,7 +169,7 @@ void archive_state(Archive& ar, State& m, std::string& rng_text) {
   ar.scalar(m.rebuild_needed);
   auto& b = m.b;
   ar.vec(b.id), ar.vec(b.shape), ar.vec(b.material), ar.vec(b.x), ar.vec(b.v), ar.vec(b.omega);
-  ar.vec(b.L), ar.vec(b.q), ar.vec(b.mass), ar.vec(b.inertia), ar.vec(b.force), ar.vec(b.torque);
+  ar.vec(b.L), ar.vec(b.q), ar.vec(b.mass), ar.vec(b.inertia), ar.vec(b.scale), ar.vec(b.force), ar.vec(b.torque);
   ar.vec(m.e.body), ar.vec(m.e.x), ar.vec(m.e.r), ar.vec(m.e_local), ar.vec(m.body_first);
   ar.vec(m.nl.offset), ar.vec(m.nl.j), ar.vec(m.nl.history), ar.vec(m.nl.active), ar.vec(m.nl.ref_x);
   ar.vec(m.plane_history);
@@ -208,12 +209,15 @@ std::string inconsistency(const State& m) {
   const auto& b = m.b;
   const std::size_t nb = b.id.size(), ne = m.e.body.size();
   for (std::size_t n : {b.shape.size(), b.material.size(), b.x.size(), b.v.size(), b.omega.size(), b.L.size(), b.q.size(),
-                        b.mass.size(), b.inertia.size(), b.force.size(), b.torque.size(), m.body_first.size()})
+                        b.mass.size(), b.inertia.size(), b.scale.size(), b.force.size(), b.torque.size(),
+                        m.body_first.size()})
     if (n != nb) return "body arrays of different lengths";
   for (std::size_t n : {m.e.x.size(), m.e.r.size(), m.e_local.size(), m.mesh_candidates.size(), m.mesh_memory.size()})
     if (n != ne) return "element arrays of different lengths";
   if (!all_in(b.shape, 0, static_cast<long>(m.sc.shapes.size()))) return "a body's shape is not in the scenario";
   if (!all_in(b.material, 0, static_cast<long>(m.sc.materials.size()))) return "a body's material is not in the scenario";
+  for (std::size_t i = 0; i < nb; ++i)
+    if (!(b.mass[i] > 0.0) || !(b.scale[i] > 0.0) || !std::isfinite(b.scale[i])) return "a body without a positive mass or size";
   // Elements: each body's, contiguous and as many as its shape has, in body order.
   std::size_t k = 0;
   for (std::size_t i = 0; i < nb; ++i) {
@@ -222,12 +226,10 @@ std::string inconsistency(const State& m) {
     for (std::size_t s = 0; s < n; ++s, ++k)
       if (static_cast<std::size_t>(m.e.body[k]) != i || static_cast<std::size_t>(m.e_local[k]) != s)
         return "an element's body is not the body listing it";
-      else if (m.e.r[k] != m.sc.shapes[b.shape[i]].spheres[s].radius)
+      else if (m.e.r[k] != m.sc.shapes[b.shape[i]].spheres[s].radius * b.scale[i])
         return "an element's radius is not its shape's";
   }
   if (k != ne) return "elements that belong to no body";
-  for (std::size_t i = 0; i < nb; ++i)
-    if (!(b.mass[i] > 0.0)) return "a body without a positive mass";
   // Neighbour list: rows i list partners j > i, sorted.
   if (!valid_offsets(m.nl.offset, ne, m.nl.j.size())) return "the neighbour list's row offsets";
   if (m.nl.history.size() != m.nl.j.size() || m.nl.active.size() != m.nl.j.size()) return "the neighbour list's pair arrays";

@@ -66,8 +66,9 @@ constexpr std::size_t kParallelMin = 512;
 
 struct FactoryState {
   long inserted = 0;
-  double mass = 0.0;
+  double mass = 0.0;  ///< the actual masses of the bodies inserted [kg]
   long next_attempt_step = 0;
+  double next_scale = 0.0;  ///< size of the next body, drawn when the one before was placed (0: not yet)
 };
 
 
@@ -248,6 +249,7 @@ struct Simulation::Impl {
 
   // ---- factories (factories.cpp) -----------------------------------------------------
   void run_factories();
+  double next_body_mass(std::size_t f) const;
 
   // ---- small helpers the hot loops inline --------------------------------------------
 

@@ -107,7 +107,8 @@ void Simulation::Impl::kick_and_drift() {
           const Eigen::Matrix3d R = b.q[i].toRotationMatrix();  // once for ω, the elements and the records
           b.omega[i] = omega_of(i, R, b.L[i]);
           const auto& s = sc.shapes[b.shape[i]];
-          for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k) e.x[first + k] = b.x[i] + R * s.spheres[k].centre;
+          for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k)
+            e.x[first + k] = b.x[i] + R * (s.spheres[k].centre * b.scale[i]);
           if (track)
             for (int k = first, last = body_end(i); k < last; ++k) disp2 = std::max(disp2, (e.x[k] - nl.ref_x[k]).squaredNorm());
           refresh_records(i, &R);

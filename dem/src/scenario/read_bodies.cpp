@@ -1,5 +1,5 @@
-// particles: [{shape, material, position, velocity, angular_velocity, orientation}];
-// factories: [{shape, material, count | mass_rate + total_mass, region, velocity, start}].
+// particles: [{shape, material, scale, position, velocity, angular_velocity, orientation}];
+// factories: [{shape, material, count | mass_rate + total_mass, region, velocity, start, size}].
 #include <fmt/format.h>
 
 #include "pb/dem/scenario_reader.hpp"
@@ -18,8 +18,8 @@ int material_ref(const ConfigNode& n, std::string_view k, const Scenario& s) {
 }
 
 Factory read_factory(const ConfigNode& n, const Scenario& s, bool with_region) {
-  if (with_region) n.allow({"shape", "material", "count", "mass_rate", "total_mass", "region", "velocity", "start"});
-  else n.allow({"shape", "material", "count", "mass_rate", "total_mass", "start"});
+  if (with_region) n.allow({"shape", "material", "count", "mass_rate", "total_mass", "region", "velocity", "start", "size"});
+  else n.allow({"shape", "material", "count", "mass_rate", "total_mass", "start", "size"});
   Factory f;
   f.shape = shape_ref(n, "shape", s);
   f.material = material_ref(n, "material", s);
@@ -32,9 +32,10 @@ Factory read_factory(const ConfigNode& n, const Scenario& s, bool with_region) {
     f.total_mass = n.positive("total_mass");
   }
   f.start = n.number("start", 0.0);
+  if (n.has("size")) f.size = read_size_distribution(n.need("size"));
   // More bodies than any run here could hold is a typo (1e12 for 1e2), not a wish.
   constexpr double kMaxBodies = 1e8;
-  const double body_mass = s.materials.material(f.material).density * s.shapes[f.shape].volume;
+  const double body_mass = s.materials.material(f.material).density * s.shapes[f.shape].volume * f.size.mean_cube();
   if (f.count > kMaxBodies) n.fail("count", fmt::format("{} bodies is more than the {:g} a run can hold", f.count, kMaxBodies));
   if (f.total_mass / body_mass > kMaxBodies)
     n.fail("total_mass", fmt::format("{:g} kg is {:.3g} bodies of {:.3g} kg, more than the {:g} a run can hold", f.total_mass,
@@ -65,10 +66,11 @@ Eigen::Quaterniond quaternion(const ConfigNode& n) {
 
 void read_bodies(const ConfigNode& root, Scenario& s) {
   for (const auto& n : root.list("particles")) {
-    n.allow({"shape", "material", "position", "velocity", "angular_velocity", "orientation"});
+    n.allow({"shape", "material", "scale", "position", "velocity", "angular_velocity", "orientation"});
     Particle p;
     p.shape = shape_ref(n, "shape", s);
     p.material = material_ref(n, "material", s);
+    p.scale = n.positive("scale", 1.0);
     p.position = n.vec3("position");
     p.velocity = n.vec3("velocity", p.velocity);
     p.angular_velocity = n.vec3("angular_velocity", p.angular_velocity);

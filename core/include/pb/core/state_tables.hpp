@@ -10,7 +10,7 @@
 
 namespace pb::state {
 
-inline constexpr const char* kParticlesHeader = "id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass";
+inline constexpr const char* kParticlesHeader = "id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass,scale";
 inline constexpr const char* kSpheresHeader = "particle,material,x,y,z,r";
 
 struct ParticleRow {
@@ -19,6 +19,7 @@ struct ParticleRow {
   Eigen::Vector3d x, v, w;  ///< centre of mass [m], velocity [m/s], angular velocity [rad/s]
   Eigen::Quaterniond q;     ///< body → world, normalised
   double mass = 0;          ///< [kg] (NaN when the table has no mass column)
+  double scale = 1;         ///< size factor of the shape (1 when the table has no scale column)
 };
 
 struct SphereRow {

@@ -22,7 +22,7 @@ RunStats run_scenario_file(const std::filesystem::path& scenario_file, const Run
 /// Runs an in-memory scenario (lab tests, calibration) with the same outputs.
 RunStats run_scenario(Scenario scenario, const RunOptions& options);
 
-/// particles CSV: id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass
+/// particles CSV: id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass,scale
 void write_particles_csv(const std::filesystem::path& path, const Simulation& sim);
 /// spheres CSV (world frame element spheres): particle,material,x,y,z,r
 void write_spheres_csv(const std::filesystem::path& path, const Simulation& sim);

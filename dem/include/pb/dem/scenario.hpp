@@ -11,6 +11,7 @@
 #include "pb/core/sphere.hpp"
 #include "pb/core/tri_mesh.hpp"
 #include "pb/dem/materials.hpp"
+#include "pb/dem/size_distribution.hpp"
 
 namespace pb::dem {
 
@@ -33,6 +34,7 @@ Shape clump_shape(const std::string& name, const std::vector<Sphere>& spheres);
 
 struct Particle {
   int shape = 0, material = 0;
+  double scale = 1.0;  ///< size factor of the shape: positions and radii × s, mass × s³, inertia × s⁵
   Eigen::Vector3d position = Eigen::Vector3d::Zero();   ///< of the centre of mass
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
@@ -47,6 +49,7 @@ struct Factory {
   Eigen::Vector3d region_min = Eigen::Vector3d::Zero(), region_max = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   double start = 0.0;
+  SizeDistribution size;      ///< each body's scale of the shape (fixed 1: the shape as defined)
   bool count_mode() const { return count > 0; }
 };
 
@@ -99,6 +102,11 @@ struct Scenario {
   /// Index of the shape named `name`, or −1.
   int shape_index(const std::string& name) const;
 };
+
+/// Largest and smallest element radius any body of the scenario can have (shapes × the
+/// scales of its particles and factories; bodies added later have scale 1).
+double largest_element_radius(const Scenario& s);
+double smallest_element_radius(const Scenario& s);
 
 /// Rayleigh time step T_R = πR√(ρ/G)/(0.1631ν + 0.8766), thesis eq. 3.3.
 double rayleigh_time(double radius, const Material& m);

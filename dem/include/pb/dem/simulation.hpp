@@ -24,6 +24,7 @@ struct BodyState {
   std::vector<Eigen::Quaterniond> q;          ///< orientation body → world
   std::vector<double> mass;
   std::vector<Eigen::Vector3d> inertia;       ///< principal moments [kg m²]
+  std::vector<double> scale;                  ///< size factor of its shape (1: as defined)
   std::vector<Eigen::Vector3d> force, torque; ///< last evaluated totals (incl. gravity)
   std::size_t size() const { return id.size(); }
 };
