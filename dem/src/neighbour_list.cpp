@@ -114,7 +114,7 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
     const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
     const int begin = static_cast<int>(static_cast<long>(n) * tid / nth);
     const int end = static_cast<int>(static_cast<long>(n) * (tid + 1) / nth);
-    auto& buf = scratch[tid];
+    auto& buf = scratch[tid].v;
     buf.clear();
     for (int i = begin; i < end; ++i) {
       const std::size_t row = buf.size();

@@ -16,7 +16,12 @@ struct NeighbourList {
   std::vector<ContactHistory> history;   ///< per pair
   std::vector<std::uint8_t> active;      ///< per pair: history in use (1 byte to test, not 32)
   std::vector<Eigen::Vector3d> ref_x;    ///< element positions at the last build
-  std::vector<std::vector<int>> scratch; ///< per-thread rows during a build (not state)
+  /// Per-thread rows during a build (not state); a cache line each, as every cell visited
+  /// resizes them (adjacent vector headers would bounce between the cores).
+  struct alignas(64) Rows {
+    std::vector<int> v;
+  };
+  std::vector<Rows> scratch;
   struct Previous {                      ///< the list before the last build (buffers reused, not state)
     std::vector<int> offset, j;
     std::vector<ContactHistory> history;

@@ -98,50 +98,77 @@ int Simulation::Impl::append_body(const Particle& p) {
 
 /// Removes the bodies flagged in `gone`, keeping the order of the rest.
 void Simulation::Impl::remove_bodies(const std::vector<char>& gone) {
-  std::vector<char> keep_body(b.size()), keep_elem(e.size());
-  for (std::size_t i = 0; i < b.size(); ++i) keep_body[i] = !gone[i];
-  for (std::size_t k = 0; k < e.size(); ++k) keep_elem[k] = !gone[e.body[k]];
-  // Renumber: new body and element indices, and the element map for history transfer.
-  std::vector<int> new_body(b.size(), -1), new_to_old;
-  int nbodies = 0;
+  std::vector<int> order;
   for (std::size_t i = 0; i < b.size(); ++i)
-    if (keep_body[i]) new_body[i] = nbodies++;
-  for (std::size_t k = 0; k < e.size(); ++k)
-    if (keep_elem[k]) new_to_old.push_back(static_cast<int>(k));
-  for (auto* v : {&b.shape, &b.material}) compact(*v, keep_body);
-  for (auto* v : {&b.x, &b.v, &b.omega, &b.L, &b.inertia, &b.force, &b.torque}) compact(*v, keep_body);
-  compact(b.id, keep_body);
-  compact(b.q, keep_body);
-  compact(b.mass, keep_body);
-  compact(b.scale, keep_body);
-  compact(body_first, keep_body);
-  compact(e.body, keep_elem);
-  compact(e.x, keep_elem);
-  compact(e.r, keep_elem);
-  compact(e_local, keep_elem);
-  compact(plane_history, keep_elem, planes.size());
-  compact(plane_active, keep_elem, planes.size());
-  compact(mesh_memory, keep_elem);
-  compact(mesh_candidates, keep_elem);
-  for (auto& body : e.body) body = new_body[body];
-  for (std::size_t i = 0, first = 0; i < b.size(); ++i) {
-    body_first[i] = static_cast<int>(first);
-    first += sc.shapes[b.shape[i]].spheres.size();
+    if (!gone[i]) order.push_back(static_cast<int>(i));
+  reorder_bodies(order);
+}
+
+std::vector<int> Simulation::Impl::listed_rows() const {
+  if (!pending_new_to_old.empty()) {  // bodies added after a removal or reorder have no row
+    std::vector<int> map = pending_new_to_old;
+    map.resize(e.size(), -1);
+    return map;
   }
-  pending_new_to_old = std::move(new_to_old);
+  std::vector<int> map(e.size());
+  const int known = static_cast<int>(nl.offset.empty() ? 0 : nl.offset.size() - 1);
+  for (int i = 0; i < static_cast<int>(e.size()); ++i) map[i] = i < known ? i : -1;
+  return map;
+}
+
+void Simulation::Impl::reorder_bodies(const std::vector<int>& order) {
+  std::vector<int> elements;  // old element indices in the new order
+  elements.reserve(e.size());
+  for (int i : order)
+    for (int k = body_first[i], last = body_end(i); k < last; ++k) elements.push_back(k);
+  const std::vector<int> rows = listed_rows();
+  for (auto* v : {&b.shape, &b.material}) permute(*v, order);
+  for (auto* v : {&b.x, &b.v, &b.omega, &b.L, &b.inertia, &b.force, &b.torque}) permute(*v, order);
+  permute(b.id, order);
+  permute(b.q, order);
+  permute(b.mass, order);
+  permute(b.scale, order);
+  permute(e.x, elements);
+  permute(e.r, elements);
+  permute(e_local, elements);
+  permute(plane_history, elements, planes.size());
+  permute(plane_active, elements, planes.size());
+  permute(mesh_memory, elements);
+  permute(mesh_candidates, elements);
+  e.body.resize(elements.size());
+  body_first.resize(order.size());
+  for (std::size_t i = 0, k = 0; i < order.size(); ++i) {
+    body_first[i] = static_cast<int>(k);
+    for (std::size_t n = sc.shapes[b.shape[i]].spheres.size(); n > 0; --n) e.body[k++] = static_cast<int>(i);
+  }
+  pending_new_to_old.resize(elements.size());
+  for (std::size_t k = 0; k < elements.size(); ++k) pending_new_to_old[k] = rows[elements[k]];
   rebuild_needed = true;
   bodies_changed = true;
   derived_stale = true;
 }
 
-void Simulation::Impl::rebuild() {
-  std::vector<int> map = pending_new_to_old;
-  if (map.empty()) {
-    map.resize(e.size());
-    const int known = static_cast<int>(nl.offset.empty() ? 0 : nl.offset.size() - 1);
-    for (int i = 0; i < static_cast<int>(e.size()); ++i) map[i] = i < known ? i : -1;
+void Simulation::Impl::sort_bodies_spatially() {
+  const std::size_t nb = b.size();
+  if (nb < kSortMin) return;
+  Eigen::AlignedBox3d box;
+  for (const auto& x : b.x) box.extend(x);
+  const double h = std::max(2.0 * largest_element_radius(sc), 1e-9 * std::max(1.0, box.sizes().maxCoeff()));
+  const Eigen::Array3d n = (box.sizes() / h).array().floor() + 1.0;
+  std::vector<std::pair<double, int>> key(nb);  // cell index (exact in a double up to 2⁵³ cells)
+  for (std::size_t i = 0; i < nb; ++i) {
+    const Eigen::Array3d c = ((b.x[i] - box.min()) / h).array().floor().min(n - 1.0);
+    key[i] = {(c.z() * n.y() + c.y()) * n.x() + c.x(), static_cast<int>(i)};
   }
-  nl.build(e.x, e.r, e.body, reach, map);
+  std::sort(key.begin(), key.end());
+  std::vector<int> order(nb);
+  bool same = true;
+  for (std::size_t i = 0; i < nb; ++i) same &= (order[i] = key[i].second) == static_cast<int>(i);
+  if (!same) reorder_bodies(order);
+}
+
+void Simulation::Impl::rebuild() {
+  nl.build(e.x, e.r, e.body, reach, listed_rows());
   pending_new_to_old.clear();
   // Mesh candidates: triangles within r + reach of each element.
   for (std::size_t m = 0; m < meshes.size(); ++m) mesh_ref_disp[m] = sc.walls[meshes[m].wall].motion.displacement(t);
@@ -223,7 +250,11 @@ void Simulation::Impl::step() {
   ++step_index;
   remove_escaped();
   run_factories();
-  if (needs_rebuild()) rebuild();
+  if (needs_rebuild()) {
+    // After insertions (a factory places bodies at random) and every kSortEvery builds.
+    if (bodies_changed || stats.neighbour_builds % kSortEvery == 0) sort_bodies_spatially();
+    rebuild();
+  }
   // Bodies inserted or removed this step invalidate the velocities predicted in the drift.
   compute_forces(/*predicted=*/!bodies_changed, /*kick=*/0.5 * dt);  // and the final half kick
   ++stats.steps;

@@ -14,9 +14,9 @@ namespace {
 using namespace pb::dem;
 using namespace pb::dem::test;
 
-/// 600 spheres and 200 two-sphere clumps (1,000 elements: above the engine's one-thread
-/// limit) on a lattice, each thrown in a random direction at 0.5 m/s: contacts come and go
-/// between every two neighbour builds.
+/// 900 spheres and 300 two-sphere clumps (1,500 elements: above the engine's one-thread
+/// limit, and enough bodies to be sorted in space every 20 builds) on a lattice, each thrown
+/// in a random direction at 0.5 m/s: contacts come and go between every two builds.
 Scenario agitated_bed(double radius = 0.5e-3) {
   Interaction in;
   in.restitution = 0.3;
@@ -30,7 +30,7 @@ Scenario agitated_bed(double radius = 0.5e-3) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> g(0.0, 1.0);
   const double pitch = 1.4e-3;
-  for (int k = 0; k < 800; ++k) {
+  for (int k = 0; k < 1200; ++k) {
     const Eigen::Vector3d x((1.0 + k % 10) * pitch, (1.0 + (k / 10) % 10) * pitch, (1.0 + k / 100) * pitch);
     const Eigen::Vector3d v = 0.5 * Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
     s.particles.push_back(ball(x, v, k % 4 == 0 ? 1 : 0));
@@ -62,6 +62,7 @@ TEST(Checkpoint, ResumeOnTwoThreadsIsBitForBit) {
   Simulation whole(agitated_bed());
   for (int i = 0; i < 3000; ++i) whole.step();
   ASSERT_GT(whole.elements().size(), 512u);
+  ASSERT_GT(whole.stats().neighbour_builds, 2 * 20);  // spatial sorts before and after the checkpoint
   Simulation first(agitated_bed());
   for (int i = 0; i < 1500; ++i) first.step();
   first.save_checkpoint(dir / "ck.bin");

@@ -7,6 +7,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace {
 using namespace pb::dem;
 using namespace pb::dem::test;
@@ -72,6 +75,37 @@ TEST(Engine, CorruptCheckpointIsAClearError) {
   pb::test::write_text(dir / "bad.bin", "not a checkpoint");
   Simulation s(pour());
   EXPECT_THROW(s.load_checkpoint(dir / "bad.bin"), pb::Error);
+}
+
+// A factory places bodies at random; the engine then orders them by the cells of their
+// centres (z, y, x), keeping every body with its id, elements and contact memory.
+TEST(Engine, InsertedBodiesAreSortedInSpace) {
+  Scenario s = pour();
+  s.factories.resize(1);
+  s.factories[0].count = 1500;
+  s.factories[0].region_min = {-7.5e-3, -7.5e-3, 5e-3};
+  s.factories[0].region_max = {7.5e-3, 7.5e-3, 55e-3};
+  s.walls[0] = box_wall({-8e-3, -8e-3, 0}, {8e-3, 8e-3, 60e-3});
+  Simulation sim(std::move(s));
+  sim.step();
+  const auto& b = sim.bodies();
+  ASSERT_EQ(b.size(), 1500u);
+  std::vector<long> ids(b.id.begin(), b.id.end());
+  std::sort(ids.begin(), ids.end());
+  for (long k = 0; k < 1500; ++k) ASSERT_EQ(ids[k], k);
+  const double h = 2 * largest_element_radius(sim.scenario());
+  double zmin = 1e9;
+  for (const auto& x : b.x) zmin = std::min(zmin, x.z());
+  for (std::size_t i = 1; i < b.size(); ++i)
+    EXPECT_LE(std::floor((b.x[i - 1].z() - zmin) / h), std::floor((b.x[i].z() - zmin) / h)) << i;
+  // Each body's element sits where its shape puts it.
+  for (std::size_t k = 0; k < sim.elements().size(); ++k) {
+    const int i = sim.elements().body[k];
+    EXPECT_LE((sim.elements().x[k] - b.x[i]).norm(), 0.25e-3 + 1e-12);
+  }
+  // And the sorted state runs on: it settles in the box without a blow-up.
+  sim.run_until(0.05);
+  EXPECT_EQ(sim.bodies().size(), 1500u);
 }
 
 TEST(Engine, MassRateFactoryInsertsAtTheRequestedRate) {

@@ -181,6 +181,16 @@ struct Simulation::Impl {
   int append_body(const Particle& p);
   /// Removes the bodies flagged in `gone`, keeping the order of the rest.
   void remove_bodies(const std::vector<char>& gone);
+  /// Keeps the bodies `order` lists (old indices), in that order, with their elements and
+  /// contact memories; the next neighbour build carries the pair histories over.
+  void reorder_bodies(const std::vector<int>& order);
+  /// Bodies in the order of the cells of their centres (z, then y, then x), so that
+  /// neighbours are near in memory and each thread's share is a slab of the bed.
+  void sort_bodies_spatially();
+  /// For every current element, its row in the neighbour list (−1: added since the build).
+  std::vector<int> listed_rows() const;
+  static constexpr long kSortEvery = 20;    // neighbour builds between spatial sorts
+  static constexpr std::size_t kSortMin = 1000;  // fewer bodies are not sorted
   void remove_escaped();
   void rebuild();
   bool needs_rebuild() const;
@@ -254,13 +264,14 @@ struct Simulation::Impl {
   // ---- small helpers the hot loops inline --------------------------------------------
 
   /// Keeps the entries of v whose flag in `keep` is set (stride: entries per flag).
+  /// v becomes v[order[0]], v[order[1]], … (in blocks of `stride` entries).
   template <class T>
-  static void compact(std::vector<T>& v, const std::vector<char>& keep, std::size_t stride = 1) {
-    std::size_t out = 0;
-    for (std::size_t k = 0; k < keep.size(); ++k)
-      if (keep[k])
-        for (std::size_t s = 0; s < stride; ++s) v[out++] = std::move(v[k * stride + s]);
-    v.resize(out);
+  static void permute(std::vector<T>& v, const std::vector<int>& order, std::size_t stride = 1) {
+    std::vector<T> out;
+    out.reserve(order.size() * stride);
+    for (int k : order)
+      for (std::size_t s = 0; s < stride; ++s) out.push_back(std::move(v[k * stride + s]));
+    v.swap(out);
   }
 
   int body_end(int i) const {

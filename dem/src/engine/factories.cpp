@@ -1,10 +1,55 @@
 // Factories: bodies inserted at random free places of a region, by count or at a mass rate.
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "engine_state.hpp"
 #include "pb/dem/random_orientation.hpp"
 
 namespace pb::dem {
+
+namespace {
+
+/// The elements near a factory's region in cells of side ≥ twice the largest element
+/// radius, so a trial sphere is tested against the 27 cells around it instead of every
+/// element (which made a large count factory cost as much as the rest of the pour).
+class PlacementGrid {
+ public:
+  PlacementGrid(const Eigen::AlignedBox3d& zone, double largest_radius) : lo_(zone.min()) {
+    const Eigen::Vector3d size = zone.sizes();
+    h_ = std::max(2.0 * largest_radius, 1e-12);
+    // At most ~2 million cells (a huge region with tiny grains): larger cells stay correct.
+    while ((size / h_).array().ceil().prod() > 2e6) h_ *= 1.5;
+    for (int d = 0; d < 3; ++d) n_[d] = std::max(1, static_cast<int>(std::ceil(size[d] / h_)));
+    cells_.resize(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]);
+  }
+  void add(const Eigen::Vector3d& x, double r) { cells_[cell_of(x)].push_back({x, r}); }
+  /// True if a sphere (x, r), r ≤ the largest radius, overlaps an element listed.
+  bool overlaps(const Eigen::Vector3d& x, double r) const {
+    std::array<int, 3> c;
+    for (int d = 0; d < 3; ++d) c[d] = coordinate(x, d);
+    for (int k = std::max(0, c[2] - 1); k <= std::min(n_[2] - 1, c[2] + 1); ++k)
+      for (int j = std::max(0, c[1] - 1); j <= std::min(n_[1] - 1, c[1] + 1); ++j)
+        for (int i = std::max(0, c[0] - 1); i <= std::min(n_[0] - 1, c[0] + 1); ++i)
+          for (const auto& [xn, rn] : cells_[(static_cast<std::size_t>(k) * n_[1] + j) * n_[0] + i])
+            if ((x - xn).squaredNorm() < (r + rn) * (r + rn)) return true;
+    return false;
+  }
+
+ private:
+  int coordinate(const Eigen::Vector3d& x, int d) const {
+    return std::clamp(static_cast<int>(std::floor((x[d] - lo_[d]) / h_)), 0, n_[d] - 1);
+  }
+  std::size_t cell_of(const Eigen::Vector3d& x) const {
+    return (static_cast<std::size_t>(coordinate(x, 2)) * n_[1] + coordinate(x, 1)) * n_[0] + coordinate(x, 0);
+  }
+  Eigen::Vector3d lo_;
+  double h_ = 1.0;
+  std::array<int, 3> n_{1, 1, 1};
+  std::vector<std::vector<std::pair<Eigen::Vector3d, double>>> cells_;
+};
+
+}  // namespace
 
 /// Mass of factory f's next body: its size is drawn once, when the one before it was placed
 /// (kept in the checkpointed state), so the mass-rate bookkeeping knows it in advance.
@@ -48,11 +93,11 @@ void Simulation::Impl::run_factories() {
     for (int d = 0; d < 3; ++d)
       if (lo[d] > hi[d]) lo[d] = hi[d] = 0.5 * (fd.region_min[d] + fd.region_max[d]);
     // Elements already near the region.
-    std::vector<std::pair<Eigen::Vector3d, double>> near;
     const Eigen::Vector3d pad = Eigen::Vector3d::Constant(R + rmax_all);
     const Eigen::AlignedBox3d zone(fd.region_min - pad, fd.region_max + pad);
+    PlacementGrid near(zone, rmax_all);
     for (std::size_t k = 0; k < e.size(); ++k)
-      if (zone.contains(e.x[k])) near.emplace_back(e.x[k], e.r[k]);
+      if (zone.contains(e.x[k])) near.add(e.x[k], e.r[k]);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     const long tries = 20 * want + 100;
     long placed = 0;
@@ -67,16 +112,11 @@ void Simulation::Impl::run_factories() {
       const Eigen::Quaterniond q = random_orientation(rng);
       const Eigen::Matrix3d Rm = q.toRotationMatrix();
       bool free = true;
-      for (const auto& s : shape.spheres) {
-        const Eigen::Vector3d xs = c + Rm * (s.centre * scale);
-        const double rs = s.radius * scale;
-        for (const auto& [xn, rn] : near)
-          if ((xs - xn).squaredNorm() < (rs + rn) * (rs + rn)) {
-            free = false;
-            break;
-          }
-        if (!free) break;
-      }
+      for (const auto& s : shape.spheres)
+        if (near.overlaps(c + Rm * (s.centre * scale), s.radius * scale)) {
+          free = false;
+          break;
+        }
       if (!free) continue;
       Particle p;
       p.shape = fd.shape;
@@ -86,7 +126,7 @@ void Simulation::Impl::run_factories() {
       p.velocity = fd.velocity;
       p.orientation = q;
       const int i = append_body(p);
-      for (const auto& s : shape.spheres) near.emplace_back(c + Rm * (s.centre * scale), s.radius * scale);
+      for (const auto& s : shape.spheres) near.add(c + Rm * (s.centre * scale), s.radius * scale);
       ++placed;
       ++st.inserted;
       st.mass += b.mass[i];
