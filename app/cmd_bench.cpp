@@ -158,10 +158,12 @@ int bench_whole_pour(const PourArgs& a) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (base == 0.0) base = wall;
-    fmt::print("{:>8} {:>10} {:>12.2f} {:>14.3g} {:>9.2f}x\n", th, sim.bodies().size(), wall, element_steps / wall, base / wall);
+    const double fewer = static_cast<double>(sim.stats().steps_on_fewer_threads) / sim.stats().steps;
+    fmt::print("{:>8} {:>10} {:>12.2f} {:>14.3g} {:>9.2f}x   ({:.0f} % of the steps on fewer threads)\n", th,
+               sim.bodies().size(), wall, element_steps / wall, base / wall, 100 * fewer);
     rows.push_back({{"threads", th}, {"bodies", sim.bodies().size()}, {"steps", a.steps}, {"wall_seconds", wall},
                     {"sphere_steps_per_s", element_steps / wall}, {"busy_processes", a.busy},
-                    {"speed_up_over_first_row", base / wall}});
+                    {"speed_up_over_first_row", base / wall}, {"fraction_of_steps_on_fewer_threads", fewer}});
   }
   if (!a.json.empty()) write_file_atomic(a.json, nlohmann::json{{"units", {{"wall_seconds", "s"}, {"sphere_steps_per_s", "1/s"}}}, {"rows", rows}}.dump(2) + "\n");
   return 0;
@@ -194,7 +196,7 @@ int bench_pour(const PourArgs& a) {
       if (!a.bed.empty()) sim.save_checkpoint(a.bed);
     }
     const double bytes = (resident_bytes() - rss0) / sim.elements().size();
-    const long builds0 = sim.stats().neighbour_builds;
+    const long builds0 = sim.stats().neighbour_builds, steps0 = sim.stats().steps, fewer0 = sim.stats().steps_on_fewer_threads;
     const double sphere_steps = a.steps * static_cast<double>(sim.elements().size());  // per block
     std::vector<double> rates;  // sphere-steps/s of each block
     for (int rep = 0; rep < a.repeat; ++rep) {
@@ -202,6 +204,7 @@ int bench_pour(const PourArgs& a) {
       for (long k = 0; k < a.steps; ++k) sim.step();
       rates.push_back(sphere_steps / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
+    const double fewer = static_cast<double>(sim.stats().steps_on_fewer_threads - fewer0) / std::max(1L, sim.stats().steps - steps0);
     const double rate = *std::max_element(rates.begin(), rates.end());
     const double slowest = *std::min_element(rates.begin(), rates.end());
     if (base == 0.0) base = rate;
@@ -211,12 +214,14 @@ int bench_pour(const PourArgs& a) {
     for (double r : rates) blocks += fmt::format(" {:.3g}", r);
     fmt::print("{:>8} blocks (sphere-steps/s):{}\n", "", blocks);
     const long builds = sim.stats().neighbour_builds - builds0;
+    if (fewer > 0) fmt::print("{:>8} {:.0f} % of the steps on fewer threads (another process held a core)\n", "", 100 * fewer);
     fmt::print("{:>8} {} listed pairs ({:.2f} per sphere), a neighbour-list build every {:.0f} steps\n", "",
                sim.neighbour_pairs(), static_cast<double>(sim.neighbour_pairs()) / sim.elements().size(),
                builds > 0 ? static_cast<double>(a.steps * a.repeat) / builds : 0.0);
     rows.push_back({{"threads", th}, {"spheres", sim.elements().size()}, {"contacts", sim.contact_count()},
                     {"sphere_steps_per_s", rate}, {"slowest_block_sphere_steps_per_s", slowest},
-                    {"bytes_per_sphere", bytes}, {"neighbour_pairs", sim.neighbour_pairs()}});
+                    {"bytes_per_sphere", bytes}, {"neighbour_pairs", sim.neighbour_pairs()},
+                    {"fraction_of_steps_on_fewer_threads", fewer}});
   }
   if (!a.json.empty()) write_file_atomic(a.json, rows.dump(2) + "\n");
   return 0;

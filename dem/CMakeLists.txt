@@ -22,6 +22,7 @@ add_library(pb_dem STATIC
   src/engine/integration.cpp
   src/engine/factories.cpp
   src/engine/checkpoint.cpp
+  src/engine/team_tuner.cpp
   src/run.cpp
   src/output_files.cpp
   src/state_tables.cpp)

@@ -20,7 +20,7 @@ void sort_row(int* first, int* last) {
 }  // namespace
 
 void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& r,
-                          const std::vector<int>& body, double reach, const std::vector<int>& new_to_old) {
+                          const std::vector<int>& body, double reach, const std::vector<int>& new_to_old, int team) {
   const int n = static_cast<int>(x.size());
   // The previous list moves to `old` (its histories are carried over below); `old` keeps its
   // buffers between builds, so a build allocates (and page-faults) nothing once warm.
@@ -108,8 +108,8 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
         buf.resize(used);
       }
   };
-  scratch.resize(omp_get_max_threads());
-#pragma omp parallel
+  scratch.resize(std::max(team, 1));
+#pragma omp parallel num_threads(std::max(team, 1))
   {
     const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
     const int begin = static_cast<int>(static_cast<long>(n) * tid / nth);
@@ -132,7 +132,7 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
     }
     std::copy(buf.begin(), buf.end(), j.begin() + offset[begin]);
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(std::max(team, 1))
   for (int i = 0; i < n; ++i) {
     const int oi = i < static_cast<int>(new_to_old.size()) ? new_to_old[i] : -1;
     if (oi < 0 || oi + 1 >= static_cast<int>(old.offset.size())) continue;

@@ -38,9 +38,10 @@ struct NeighbourList {
 
   /// Rebuilds for elements at x with radii r and owners body; pairs closer than
   /// r_i + r_j + reach. `new_to_old[i]` maps to the element index of the previous build
-  /// (−1: new element), so histories follow their pairs.
+  /// (−1: new element), so histories follow their pairs. `team`: threads to use (the list
+  /// does not depend on it).
   void build(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& r,
-             const std::vector<int>& body, double reach, const std::vector<int>& new_to_old);
+             const std::vector<int>& body, double reach, const std::vector<int>& new_to_old, int team);
   std::size_t pairs() const { return j.size(); }
 };
 

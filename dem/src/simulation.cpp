@@ -168,11 +168,12 @@ void Simulation::Impl::sort_bodies_spatially() {
 }
 
 void Simulation::Impl::rebuild() {
-  nl.build(e.x, e.r, e.body, reach, listed_rows());
+  const int team = e.size() > kParallelMin ? team_size(omp_get_max_threads()) : 1;
+  nl.build(e.x, e.r, e.body, reach, listed_rows(), team);
   pending_new_to_old.clear();
   // Mesh candidates: triangles within r + reach of each element.
   for (std::size_t m = 0; m < meshes.size(); ++m) mesh_ref_disp[m] = sc.walls[meshes[m].wall].motion.displacement(t);
-#pragma omp parallel
+#pragma omp parallel num_threads(team)
   {
     std::vector<int> tris;
 #pragma omp for schedule(dynamic, 256)
@@ -258,6 +259,7 @@ void Simulation::Impl::step() {
   // Bodies inserted or removed this step invalidate the velocities predicted in the drift.
   compute_forces(/*predicted=*/!bodies_changed, /*kick=*/0.5 * dt);  // and the final half kick
   ++stats.steps;
+  if (tuner.fewer()) ++stats.steps_on_fewer_threads;
   check_energy_surge();
 }
 
@@ -271,8 +273,12 @@ Simulation::~Simulation() = default;
 void Simulation::step() {
   const auto t0 = std::chrono::steady_clock::now();
   impl_->step();
-  impl_->stats.wall_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  impl_->stats.wall_seconds += seconds;
+  impl_->tuner.record(seconds);
 }
+
+void Simulation::set_threads_in_use(int n) { impl_->tuner.fixed = std::max(0, n); }
 
 void Simulation::run_until(double t_end, const std::function<void()>& after_step) {
   while (impl_->t < t_end - 0.5 * impl_->dt) {

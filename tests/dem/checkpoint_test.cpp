@@ -73,6 +73,23 @@ TEST(Checkpoint, ResumeOnTwoThreadsIsBitForBit) {
   expect_identical(whole, second);
 }
 
+// The shares are those of the configured thread count; how many threads compute them (the
+// engine drops to fewer while another process holds a core) does not change a bit.
+TEST(Checkpoint, TheThreadsInUseDoNotChangeTheResult) {
+  const Threads two(2);
+  Simulation fixed(agitated_bed()), varied(agitated_bed());
+  fixed.set_threads_in_use(2);
+  for (int block = 0; block < 12; ++block) {
+    varied.set_threads_in_use(block % 3 == 1 ? 1 : block % 3 == 2 ? 0 : 2);
+    for (int i = 0; i < 250; ++i) {
+      fixed.step();
+      varied.step();
+    }
+  }
+  EXPECT_GT(varied.stats().steps_on_fewer_threads, 900);
+  expect_identical(fixed, varied);
+}
+
 TEST(Checkpoint, AResumeWithoutThreadsTakesTheCheckpointsCount) {
   pb::test::TempDir dir;
   {
@@ -126,9 +143,9 @@ TEST(Checkpoint, DamagedOrForeignFilesAreRefused) {
   EXPECT_NE(error_for(good.substr(0, 20)).find("truncated"), std::string::npos);
   EXPECT_NE(error_for(good + "x").find("bytes appended"), std::string::npos);
   EXPECT_NE(error_for(good, agitated_bed(0.45e-3)).find("another scenario"), std::string::npos);
-  // Payload: t, step, RunStats (5 × 8), next_id, rebuild flag (65 bytes), then the body
-  // ids (count, values) and shapes (count, values).
-  const std::size_t ids = 40 + 65, nb = sim.bodies().size();
+  // Payload: t, step, RunStats, next_id, rebuild flag, then the body ids (count, values)
+  // and shapes (count, values).
+  const std::size_t ids = 40 + 8 + 8 + sizeof(RunStats) + 8 + 1, nb = sim.bodies().size();
   std::string huge = good;
   const std::uint64_t claim = 1ull << 33;
   std::memcpy(huge.data() + ids, &claim, 8);

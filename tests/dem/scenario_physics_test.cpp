@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <array>
+#include <cmath>
+#include <utility>
 
 #include "dem_fixtures.hpp"
 #include "pb/core/mass_properties.hpp"
@@ -12,8 +15,35 @@ using namespace pb::dem;
 using namespace pb::dem::test;
 constexpr double kG = 9.81;
 
-/// Acceleration along an incline of angle θ (floor through the origin, gravity −z).
-double incline_acceleration(double theta, double mu, double mu_r) {
+/// A plane through the origin with normal n, as a grid of squares of side `cell` (two
+/// triangles each, every other square split along its other diagonal), covering
+/// [−2, 4] × [−1, 1] mm of its own coordinates (down-slope u, across v).
+pb::TriMesh triangulated_plane(const Eigen::Vector3d& n, const Eigen::Vector3d& down, double cell) {
+  const Eigen::Vector3d across = n.cross(down).normalized();
+  pb::TriMesh m;
+  const int nu = static_cast<int>(std::lround(6e-3 / cell)), nv = static_cast<int>(std::lround(2e-3 / cell));
+  for (int j = 0; j <= nv; ++j)
+    for (int i = 0; i <= nu; ++i) m.vertices.push_back(down * (-2e-3 + i * cell) + across * (-1e-3 + j * cell));
+  auto at = [&](int i, int j) { return j * (nu + 1) + i; };
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      const int a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+      // Faces wound so that their normal is +n.
+      const bool other = (i + j) % 2 != 0;
+      std::array<int, 3> f1 = other ? std::array<int, 3>{a, b, d} : std::array<int, 3>{a, b, c};
+      std::array<int, 3> f2 = other ? std::array<int, 3>{b, c, d} : std::array<int, 3>{a, c, d};
+      for (auto* f : {&f1, &f2}) {
+        const Eigen::Vector3d fn = (m.vertices[(*f)[1]] - m.vertices[(*f)[0]]).cross(m.vertices[(*f)[2]] - m.vertices[(*f)[0]]);
+        if (fn.dot(n) < 0) std::swap((*f)[1], (*f)[2]);
+        m.faces.push_back(*f);
+      }
+    }
+  return m;
+}
+
+/// Acceleration along an incline of angle θ (floor through the origin, gravity −z): an
+/// analytic plane, or (cell > 0) the same plane as a mesh of triangles of that size.
+double incline_acceleration(double theta, double mu, double mu_r, double cell = 0.0) {
   Interaction in;
   in.restitution = 0.2;
   in.friction = mu;
@@ -22,14 +52,22 @@ double incline_acceleration(double theta, double mu, double mu_r) {
   Scenario s = base_scenario(in, r);
   s.gravity = {0, 0, -kG};
   const Eigen::Vector3d n(-std::sin(theta), 0, std::cos(theta));  // slope falls towards +x
-  s.walls.push_back(plane_wall({0, 0, 0}, n));
+  const Eigen::Vector3d down(-std::cos(theta), 0, -std::sin(theta));  // unit vector down-slope
+  if (cell > 0) {
+    Wall w;
+    w.kind = Wall::Kind::mesh;
+    w.material = 1;
+    w.mesh = triangulated_plane(n, down, cell);
+    s.walls.push_back(w);
+  } else {
+    s.walls.push_back(plane_wall({0, 0, 0}, n));
+  }
   // Resting on the slope, at its static overlap.
   const double mass = 2500 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const PairLaw law = s.materials.law(0, 1);
   const double delta = std::pow(mass * kG * std::cos(theta) / (4.0 / 3.0 * law.E_star * std::sqrt(r)), 2.0 / 3.0);
   s.particles.push_back(ball(n * (r - delta)));
   Simulation sim(std::move(s));
-  const Eigen::Vector3d down(-std::cos(theta), 0, -std::sin(theta));  // unit vector down-slope
   sim.run_until(0.01);
   const double v1 = sim.bodies().v[0].dot(down), t1 = sim.time();
   sim.run_until(0.03);
@@ -42,6 +80,19 @@ TEST(Incline, RollsWithoutSlipBelowTheCriticalAngle) {
   const double a = incline_acceleration(theta, mu, mu_r);
   EXPECT_NEAR(a / (5.0 / 7.0 * kG * (std::sin(theta) - mu_r * std::cos(theta))), 1.0, 0.01);
   EXPECT_NEAR(incline_acceleration(theta, mu, 0.0) / (5.0 / 7.0 * kG * std::sin(theta)), 1.0, 0.01);
+}
+
+// On a plane of 0.1 mm triangles (a tenth of the sphere's diameter) the contact crosses
+// ~40 edges in the timed 20 ms. With its tangential spring carried from triangle to
+// triangle the sphere rolls and slides as on the analytic plane, to round-off (10⁻¹³ here);
+// restarting the spring at each edge, as before, put the rolling sphere 6 × 10⁻⁶ off
+// (10⁻⁹ with rolling friction): the slip while the spring builds up again.
+TEST(Incline, ATriangulatedInclineIsThePlane) {
+  const double theta = 0.4;
+  for (const auto [mu, mu_r] : {std::pair{0.5, 0.05}, std::pair{0.5, 0.0}, std::pair{0.1, 0.0}}) {
+    const double plane = incline_acceleration(theta, mu, mu_r);
+    EXPECT_NEAR(incline_acceleration(theta, mu, mu_r, 0.1e-3) / plane, 1.0, 1e-10) << "mu " << mu << ", mu_r " << mu_r;
+  }
 }
 
 TEST(Incline, SlidesAboveTheCriticalAngle) {

@@ -72,6 +72,29 @@ struct FactoryState {
 };
 
 
+/// How many threads compute a step's shares: all of them, or fewer while that is faster
+/// (another process holding a core: two threads then wait on each other every step). The
+/// current size runs; every `interval` steps each alternative runs a few steps, and the one
+/// with the lowest median step time is kept (10 % better to switch). The interval doubles
+/// while nothing changes. Not state: the shares, and so the result, do not depend on it.
+class TeamTuner {
+ public:
+  int fixed = 0;  ///< > 0: always this many (tests, benchmarks)
+  int size(int threads);
+  void record(double seconds);
+  bool fewer() const { return last_ < threads_; }
+
+ private:
+  static constexpr int kWindow = 24, kSkip = 4;  // steps per probe, of which the first are not timed
+  static constexpr long kFirstInterval = 256, kLongestInterval = 8192;
+  void start(int threads);
+  int threads_ = 0, current_ = 0, last_ = 0;
+  std::vector<int> candidates_;
+  int probing_ = -1;  // index into candidates_, or −1
+  long since_ = 0, interval_ = kFirstInterval;
+  std::vector<double> steady_, probe_;
+};
+
 struct Simulation::Impl {
   // ---- scenario and clock ------------------------------------------------------------
   Scenario sc;
@@ -141,6 +164,10 @@ struct Simulation::Impl {
   std::vector<std::unique_ptr<PairBatch>> batches;   // per-thread SoA batch for the pair kernel
   std::vector<std::unique_ptr<PairBatch>> wall_batches;  // and for the wall kernel
   std::size_t contacts = 0;
+  std::vector<double> share_kinetic;  // kinetic energy of each share's bodies after the kick
+  TeamTuner tuner;
+  /// Threads for this step's parallel loops (≤ threads; the shares stay `threads`).
+  int team_size(int threads) { return tuner.size(threads); }
   /// Thread t's mark: the force pass whose contacts it has finished writing to tf[t], tt[t].
   struct alignas(64) DoneMark {
     std::atomic<int> pass{0};  ///< the force pass number, modulo 2³²

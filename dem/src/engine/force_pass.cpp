@@ -29,11 +29,16 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
     mesh_disp[m] = mo.displacement(t);
     mesh_velocity[m] = mo.velocity_at(t);
   }
+  // `threads` shares of the contacts, fixed by the configured thread count (their sums'
+  // order is the result); `team` threads compute them, each its shares in turn (the result
+  // does not depend on it, so the team may shrink while another process holds a core).
   const bool parallel = e.size() > kParallelMin;
   const int threads = parallel ? omp_get_max_threads() : 1;
+  const int team = parallel ? team_size(threads) : 1;
   tf.resize(threads);
   tt.resize(threads);
   pair_refs.resize(threads);
+  share_kinetic.assign(threads, 0.0);
   while (static_cast<int>(batches.size()) < threads) batches.push_back(std::make_unique<PairBatch>());
   while (static_cast<int>(wall_batches.size()) < threads) wall_batches.push_back(std::make_unique<PairBatch>());
   const int ne = static_cast<int>(e.size());
@@ -45,10 +50,10 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
   }
   const int pass = force_pass = static_cast<int>(static_cast<unsigned>(force_pass) + 1u);  // wraps, never UB
   std::size_t n_contacts = 0;
-  double worst = 0.0, kinetic = 0.0;
-#pragma omp parallel reduction(+ : n_contacts, kinetic) reduction(max : worst) if (parallel)
-  {
-    const int tid = omp_get_thread_num();
+  double worst = 0.0;
+#pragma omp parallel num_threads(team) reduction(+ : n_contacts) reduction(max : worst) if (parallel)
+  for (int tid = omp_get_thread_num(); tid < threads; tid += omp_get_num_threads()) {  // share tid, in order
+    double kinetic = 0.0;
     const int begin = part.first[tid], end = part.first[tid + 1];
     tf[tid].resize(ne);
     tt[tid].resize(ne);
@@ -107,9 +112,13 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
     for_each_body(bmid, bhi, sum_spheres, sum_general);
     for (int th = 0; th < tid; ++th) wait_for_mark(contacts_done[th].pass, pass);
     for_each_body(blo, bmid, sum_spheres, sum_general);
+    share_kinetic[tid] = kinetic;
   }
   contacts = n_contacts;
-  if (kick > 0.0) kinetic_now = kinetic;
+  if (kick > 0.0) {
+    kinetic_now = 0.0;
+    for (double k : share_kinetic) kinetic_now += k;  // in share order, whatever the team
+  }
   if (worst > sc.max_overlap)
     throw Error(fmt::format("dem: blow-up at t = {:.6g} s: an overlap reached {:.0f} % of a sphere radius "
                             "(limit {:.0f} %); the time step {:.3g} s is probably too large for the stiffness, "

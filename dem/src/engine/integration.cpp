@@ -68,7 +68,8 @@ void Simulation::Impl::refresh_records(int i, const Eigen::Matrix3d* R) {  // R:
 
 void Simulation::Impl::refresh_all_records() {
   if (derived_stale) refresh_body_constants();
-#pragma omp parallel for schedule(static) if (b.size() > kParallelMin)
+  const int team = e.size() > kParallelMin ? team_size(omp_get_max_threads()) : 1;
+#pragma omp parallel for schedule(static) num_threads(team) if (team > 1)
   for (int i = 0; i < static_cast<int>(b.size()); ++i) refresh_records(i);
 }
 
@@ -81,13 +82,14 @@ void Simulation::Impl::kick_and_drift() {
   long bad = -1;
   double disp2 = 0.0;
   const bool track = nl.ref_x.size() == e.size();
-  const bool parallel = e.size() > kParallelMin;  // as in compute_forces: the same teams
-#pragma omp parallel reduction(max : bad, disp2) if (parallel)
-  {
+  const bool parallel = e.size() > kParallelMin;  // as in compute_forces: the same shares
+  const int threads = parallel ? omp_get_max_threads() : 1, team = parallel ? team_size(threads) : 1;
+#pragma omp parallel num_threads(team) reduction(max : bad, disp2) if (parallel)
+  for (int tid = omp_get_thread_num(); tid < threads; tid += omp_get_num_threads()) {
     // Runs of plain spheres: the vectorised integrator; clumps (and any other body): the
-    // midpoint rule for the orientation, Euler's equations through ω = R I⁻¹ Rᵀ L.
-    const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
-    const auto [blo, bhi] = drift_share(tid, nth);
+    // midpoint rule for the orientation, Euler's equations through ω = R I⁻¹ Rᵀ L. Which
+    // thread drifts a body does not change its result.
+    const auto [blo, bhi] = drift_share(tid, threads);
     for_each_body(
         blo, bhi,
         [&](int lo, int hi) {

@@ -142,6 +142,24 @@ void Simulation::Impl::plane_contacts(int begin, int end, Sink& sink, PairBatch&
   if (w.n > 0) flush_wall_lanes(w, sink, done);
 }
 
+namespace {
+
+bool triangles_share_a_vertex(const TriMesh& mesh, int a, int b) {
+  for (int u : mesh.faces[a])
+    for (int v : mesh.faces[b])
+      if (u == v) return true;
+  return false;
+}
+
+/// The tangential spring ξ turned into the plane normal to n, its length kept.
+Eigen::Vector3d rotated_into_plane(const Eigen::Vector3d& xi, const Eigen::Vector3d& n) {
+  const Eigen::Vector3d t = xi - xi.dot(n) * n;
+  const double len = t.norm();
+  return len > 0.0 ? Eigen::Vector3d(t * (xi.norm() / len)) : t;
+}
+
+}  // namespace
+
 /// Triangle-mesh wall contacts of the wall elements in [begin, end): the touched faces,
 /// edges and vertices (resolve_mesh_touches), Hertz–Mindlin contacts through the wall
 /// kernel, JKR ones one by one; each element's contact memory rebuilt from the touching ones.
@@ -149,6 +167,7 @@ void Simulation::Impl::mesh_contacts(int begin, int end, Sink& sink, PairBatch& 
                                      std::vector<MeshContactMemory>& old) {
   if (meshes.empty()) return;
   WallLanes w(pb, !general_bodies.empty());
+  std::vector<char> inherited;  // per old memory: continued by a touch this step
   auto done = [&](long key, int i, const Eigen::Vector3d& xi, bool touching) {
     if (touching) mesh_memory[i].push_back({key, ContactHistory{xi, false}});
   };
@@ -173,14 +192,29 @@ void Simulation::Impl::mesh_contacts(int begin, int end, Sink& sink, PairBatch& 
       }
       resolve_mesh_touches(wall.mesh, p, touches);
       const PairLaw& law = sc.materials.law(elem_material[i], wall.material);
+      // A contact that moved to a neighbouring triangle keeps its spring: the memories of
+      // this mesh that no touch continues go to touches of triangles sharing a vertex.
+      inherited.assign(old.size(), 0);
+      for (std::size_t o = 0; o < old.size(); ++o)
+        for (const auto& tch : touches)
+          if (old[o].key == ((static_cast<long>(m) << 32) | tch.triangle)) inherited[o] = 1;
       for (const auto& tch : touches) {
         const long key = (static_cast<long>(m) << 32) | tch.triangle;
+        const Eigen::Vector3d n = (p - tch.cp.point) / tch.distance;
         ContactHistory h;
+        bool found = false;
         for (const auto& o : old)
-          if (o.key == key) h = o.history;
+          if (o.key == key) h = o.history, found = true;
+        for (std::size_t o = 0; o < old.size() && !found; ++o)
+          if (!inherited[o] && (old[o].key >> 32) == static_cast<long>(m) &&
+              triangles_share_a_vertex(wall.mesh, static_cast<int>(old[o].key & 0xFFFFFFFF), tch.triangle)) {
+            h = old[o].history;
+            h.xi = rotated_into_plane(h.xi, n);
+            inherited[o] = 1;
+            found = true;
+          }
         const double delta = pi.r - tch.distance;
         if (contact_apart(delta, law) && !h.bonded) continue;
-        const Eigen::Vector3d n = (p - tch.cp.point) / tch.distance;
         if (law.gamma > 0.0) {
           if (wall_contact(i, n, delta, mesh_velocity[m], law, h, sink.F[i], sink.T[i], sink))
             mesh_memory[i].push_back({key, h});

@@ -43,6 +43,7 @@ struct RunStats {
   long inserted = 0;        ///< bodies inserted by factories
   long neighbour_builds = 0;
   double wall_seconds = 0.0;
+  long steps_on_fewer_threads = 0;  ///< steps computed by fewer threads than configured (a shared machine)
 };
 
 class Simulation {
@@ -79,8 +80,13 @@ class Simulation {
   double factory_mass(int f) const;
   /// Current displacement of wall w from its rest position.
   Eigen::Vector3d wall_displacement(int w) const;
-  /// Adds a body now (used by tests and lab tests); returns its index.
+  /// Adds a body now (used by tests and lab tests); returns its index. Body indices change
+  /// when the engine sorts the bodies in space (after insertions, every 20 neighbour
+  /// builds, from 1,000 bodies); ids do not.
   int add_particle(const Particle& p);
+  /// Threads that compute the configured thread count's shares (0: as many as make the
+  /// steps fastest, probed every few hundred steps; the result is the same bit for bit).
+  void set_threads_in_use(int n);
 
   /// Complete state for a bit-for-bit resume, written atomically, with a checksum, the
   /// fingerprint of the scenario and the thread count.
