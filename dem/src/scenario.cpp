@@ -101,6 +101,28 @@ double smallest_element_radius(const Scenario& s) {
   return r;
 }
 
+std::vector<std::string> implausible_wall_sizes(const Scenario& s) {
+  std::vector<std::string> out;
+  if (s.shapes.empty()) return out;
+  const double d = 2.0 * largest_element_radius(s);
+  for (std::size_t w = 0; w < s.walls.size(); ++w) {
+    const Wall& wall = s.walls[w];
+    if (wall.kind != Wall::Kind::mesh || wall.mesh.vertices.empty() || !(d > 0)) continue;
+    Eigen::AlignedBox3d box;
+    for (const auto& v : wall.mesh.vertices) box.extend(v);
+    const double size = box.sizes().maxCoeff();
+    std::string name = fmt::format("walls[{}]", w);
+    if (!wall.name.empty() && wall.name != name) name += fmt::format(" ('{}')", wall.name);
+    if (size < d)
+      out.push_back(fmt::format("{}: the mesh is {:.3g} mm across, less than one {:.3g} mm particle: are its units right?",
+                                name, 1e3 * size, 1e3 * d));
+    else if (size > 1e4 * d)
+      out.push_back(fmt::format("{}: the mesh is {:.3g} m across, {:.0f} particles of {:.3g} mm: are its units right?", name,
+                                size, size / d, 1e3 * d));
+  }
+  return out;
+}
+
 double resolve_time_step(const Scenario& s) {
   if (s.time_step > 0.0) return s.time_step;
   double tr = 1e300;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "pb/core/error.hpp"
+#include "pb/core/mesh_file.hpp"
 #include "pb/dem/scenario.hpp"
 #include "support/temp_dir.hpp"
 
@@ -109,6 +110,26 @@ TEST(ScenarioFile, BadInputNamesFileAndKey) {
   } catch (const pb::Error& e) {
     EXPECT_NE(std::string(e.what()).find("nothere.stl"), std::string::npos) << e.what();
   }
+}
+
+// STL carries no unit: a mesh wall must name it, and a mesh far too small or too large for
+// the particles (an mm file read as metres) is named in a warning.
+TEST(ScenarioFile, MeshWallsNameTheirUnitsAndImplausibleSizesAreWarned) {
+  pb::test::TempDir dir;
+  pb::TriMesh box;
+  box.vertices = {{0, 0, 0}, {100, 0, 0}, {0, 100, 0}, {0, 0, 100}};  // a 100-unit tetrahedron
+  box.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  pb::write_stl_binary(dir / "tet.stl", box, 1.0);
+  expect_error(dir, replace(kGood, "walls:\n", "walls:\n  - {mesh: tet.stl, material: perspex}\n"), "walls[0].units: missing");
+  const Scenario mm = load_text(dir, replace(kGood, "walls:\n", "walls:\n  - {mesh: tet.stl, units: mm, material: perspex}\n"));
+  EXPECT_TRUE(implausible_wall_sizes(mm).empty());  // 100 mm against 1 mm particles
+  const Scenario m = load_text(dir, replace(kGood, "walls:\n", "walls:\n  - {mesh: tet.stl, units: m, material: perspex}\n"));
+  const auto big = implausible_wall_sizes(m);
+  ASSERT_EQ(big.size(), 1u);
+  EXPECT_NE(big[0].find("walls[0]: the mesh is 100 m across"), std::string::npos) << big[0];
+  const Scenario um = load_text(dir, replace(kGood, "walls:\n", "walls:\n  - {mesh: tet.stl, units: um, material: perspex}\n"));
+  ASSERT_EQ(implausible_wall_sizes(um).size(), 1u);
+  EXPECT_NE(implausible_wall_sizes(um)[0].find("less than one"), std::string::npos);
 }
 
 }  // namespace

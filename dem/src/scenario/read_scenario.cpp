@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "pb/core/error.hpp"
+#include "pb/core/log.hpp"
 #include "pb/dem/scenario_reader.hpp"
 #include "scenario_sections.hpp"
 
@@ -43,6 +44,7 @@ Scenario read_scenario(const ConfigNode& root, const std::string& lab_section) {
   read_walls(root, s);
   read_output(root, s);
   s.check();
+  for (const std::string& w : implausible_wall_sizes(s)) log::warn("{}", w);
   return s;
 }
 

@@ -69,7 +69,11 @@ void read_walls(const ConfigNode& root, Scenario& s) {
       w.radius = c.number("radius");
     } else {
       w.kind = Wall::Kind::mesh;
-      const double scale = length_unit_to_metres(n.text("units", "m"), n.where("units"));
+      // STL carries no unit, `shape` and `geometry` default to mm and walls once to m: an mm
+      // mesh read as metres is 1000× too big, silently. So a mesh wall names its unit.
+      if (!n.has("units"))
+        n.fail("units", "missing: give the mesh file's length unit (units: mm, m, um, …; STL files carry none)");
+      const double scale = length_unit_to_metres(n.text("units"), n.where("units"));
       w.mesh = read_mesh_file(n.file_path("mesh"), scale, n.where("mesh"));
     }
     if (n.has("motion")) w.motion = read_motion(n.need("motion"));

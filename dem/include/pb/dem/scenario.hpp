@@ -108,6 +108,10 @@ struct Scenario {
 double largest_element_radius(const Scenario& s);
 double smallest_element_radius(const Scenario& s);
 
+/// A line for each mesh wall implausibly sized for the scenario's particles: less than a
+/// particle across, or more than 10⁴ particles (an mm STL read as metres, or the reverse).
+std::vector<std::string> implausible_wall_sizes(const Scenario& s);
+
 /// Rayleigh time step T_R = πR√(ρ/G)/(0.1631ν + 0.8766), thesis eq. 3.3.
 double rayleigh_time(double radius, const Material& m);
 /// dt the scenario asks for (explicit, or the fraction of the smallest T_R over every
