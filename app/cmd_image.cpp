@@ -123,12 +123,13 @@ void add_image_command(CLI::App& app, Action& action) {
                                   o.mapping->width, o.mapping->height, a->image, img.width, img.height));
       }
       if (!a->particle_mm.empty()) o.particle_mm = parse_named_values(a->particle_mm, "--particle-mm");
-      ImageAnalysis res = analyse_image(img, o);
-      res.report["image"] = a->image;
-      const auto& report = res.report;
       const std::filesystem::path out =
           a->out.empty() ? std::filesystem::path(a->image).parent_path() / (std::filesystem::path(a->image).stem().string() + "_analysis.json")
                          : std::filesystem::path(a->out);
+      require_output_folder(out);
+      ImageAnalysis res = analyse_image(img, o);
+      res.report["image"] = a->image;
+      const auto& report = res.report;
       write_image_analysis(out, res, o);
       log::info("image analyse: {} bins used, {} dropped ({}); {}", report["bins_used"].get<long>(),
                 report["bins_dropped"].get<long>(), report["layout"].get<std::string>(), out.string());

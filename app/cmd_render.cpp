@@ -61,6 +61,7 @@ void add_render_command(CLI::App& app, Action& action) {
       if (!a->colours.empty()) o.colours = parse_palette(a->colours, "--colours");
       o.background = parse_colour(a->background, "--background");
       const auto t0 = std::chrono::steady_clock::now();
+      require_output_folder(a->out);
       const SphereTable table = read_sphere_table(a->spheres);
       for (const auto& c : o.colours)
         if (table.material_index(c.name) < 0)

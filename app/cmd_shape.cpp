@@ -71,6 +71,7 @@ int run_shape(const ShapeArgs& a) {
   for (const auto& e : a.exports) exports.push_back(parse_export_format(e));
   std::filesystem::path out = a.output;
   if (out.empty()) out = std::filesystem::path(a.mesh).stem().string() + ".clump.json";
+  require_output_folder(out);  // before the clump, not after it
 
   ClumpOptions opts = a.clump;
   opts.match_volume = !a.no_volume_match;
@@ -130,7 +131,7 @@ int run_shape(const ShapeArgs& a) {
 void add_shape_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<ShapeArgs>();
   auto* cmd = app.add_subcommand("shape", "Turn a closed grain mesh (STL) into a sphere clump by medial-axis filling");
-  cmd->add_option("mesh", args->mesh, "Input mesh: STL (ascii or binary) or any format assimp reads")->required();
+  cmd->add_option("mesh", args->mesh, "Input mesh: STL (ascii or binary), OBJ, PLY or OFF")->required();
   cmd->add_option("-o,--output", args->output, "Output CLUMP.json (default: <mesh stem>.clump.json); exports go next to it");
   auto* n = cmd->add_option("-n,--spheres", args->spheres, "Number of spheres N")->check(CLI::Range(1, 1000));
   auto* t = cmd->add_option("--target-iou", args->target_iou, "Fewest spheres whose IoU reaches X (0<X<1)")
@@ -139,10 +140,14 @@ void add_shape_command(CLI::App& app, Action& action) {
   n->excludes(t)->excludes(s);
   t->excludes(s);
   cmd->add_option("--max-spheres", args->max_spheres, "Upper limit of N for --target-iou")->capture_default_str();
-  cmd->add_option("--units", args->units, "Length unit of the mesh: m, mm or um (STL has none)")->capture_default_str();
-  cmd->add_option("--frame", args->frame, "Frame of the output spheres: principal (body axes, centroid at 0) or mesh")
+  cmd->add_option("--units", args->units, "Length unit of the mesh (STL has none)")
+      ->check(CLI::IsMember({"m", "mm", "um"}))
       ->capture_default_str();
-  cmd->add_option("--export", args->exports, "Extra outputs, comma separated: csv, liggghts, yade, edem, vtk")
+  cmd->add_option("--frame", args->frame, "Frame of the output spheres: principal (body axes, centroid at 0) or mesh")
+      ->check(CLI::IsMember({"principal", "mesh"}))
+      ->capture_default_str();
+  cmd->add_option("--export", args->exports, "Extra outputs, comma separated")
+      ->check(CLI::IsMember({"csv", "liggghts", "yade", "edem", "vtk"}))
       ->delimiter(',');
   cmd->add_flag("--repair", args->repair, "Fill holes and drop degenerate faces instead of failing");
   cmd->add_flag("--no-volume-match", args->no_volume_match, "Do not scale/translate to the mesh volume and centre of mass");

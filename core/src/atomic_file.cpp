@@ -77,11 +77,15 @@ void write_file_atomic(const std::filesystem::path& path,
   });
 }
 
-void write_file_atomic_via(const std::filesystem::path& path,
-                           const std::function<void(const std::filesystem::path&)>& writer) {
+void require_output_folder(const std::filesystem::path& path) {
   if (!path.parent_path().empty() && !std::filesystem::is_directory(path.parent_path()))
     throw Error(fmt::format("cannot write '{}': directory '{}' does not exist", path.string(),
                             path.parent_path().string()));
+}
+
+void write_file_atomic_via(const std::filesystem::path& path,
+                           const std::function<void(const std::filesystem::path&)>& writer) {
+  require_output_folder(path);
   remove_orphaned_temporaries(path.parent_path());
   const auto tmp = temporary_sibling(path);
   try {

@@ -74,6 +74,26 @@ void write_summary(const std::filesystem::path& dir, const Simulation& sim) {
   write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
 }
 
+/// A factory that could not place what it was asked for (its region full) says so.
+void warn_short_factories(const Simulation& sim) {
+  const auto& sc = sim.scenario();
+  for (std::size_t f = 0; f < sc.factories.size(); ++f) {
+    const Factory& fd = sc.factories[f];
+    if (sim.time() < fd.start) continue;
+    if (fd.count_mode() && sim.factory_count(static_cast<int>(f)) < fd.count)
+      log::warn("dem: factories[{}] inserted {} of {} bodies: its region had no free place for the rest (make it "
+                "larger, or feed at a mass_rate)",
+                f, sim.factory_count(static_cast<int>(f)), fd.count);
+    if (!fd.count_mode()) {
+      const double due = std::min(fd.total_mass, fd.mass_rate * (sim.time() - fd.start));
+      if (sim.factory_mass(static_cast<int>(f)) < 0.9 * due)
+        log::warn("dem: factories[{}] inserted {:.4g} kg of the {:.4g} kg due at its rate: its region had no free place "
+                  "for the rest (make it larger, or lower mass_rate)",
+                  f, sim.factory_mass(static_cast<int>(f)), due);
+    }
+  }
+}
+
 RunStats execute(Simulation& sim, const RunOptions& opt) {
   const auto& sc = sim.scenario();
   const auto& dir = opt.out_dir;
@@ -120,6 +140,7 @@ RunStats execute(Simulation& sim, const RunOptions& opt) {
       }
     }
   });
+  warn_short_factories(sim);
   if (sc.output.csv) {
     write_particles_csv(dir / "particles_final.csv", sim);
     write_spheres_csv(dir / "spheres_final.csv", sim);

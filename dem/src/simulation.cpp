@@ -311,6 +311,7 @@ bool Simulation::factories_done() const {
 }
 
 double Simulation::factory_mass(int f) const { return impl_->factories.at(f).mass; }
+long Simulation::factory_count(int f) const { return impl_->factories.at(f).inserted; }
 Eigen::Vector3d Simulation::wall_displacement(int w) const { return impl_->sc.walls[w].motion.displacement(impl_->t); }
 
 int Simulation::add_particle(const Particle& p) {

@@ -114,6 +114,20 @@ TEST(DemCli, AResumeListsEachFrameOnceAndClearsOrphanedTemporaries) {
   EXPECT_EQ(read_text(dir / "split" / "particles_final.csv"), before);
 }
 
+TEST(DemCli, AFactoryWhoseRegionIsFullSaysSo) {
+  pb::test::TempDir dir;
+  std::string text = scenario(0.01);
+  const std::string from = "count: 40, region: {box: {min: [-0.004, -0.004, 0.004], max: [0.004, 0.004, 0.012]}}";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "count: 5000, region: {box: {min: [-0.004, -0.004, 0.004], max: [0.004, 0.004, 0.006]}}");
+  write_text(dir / "full.yaml", text);
+  std::string err;
+  ASSERT_EQ(run_cli("dem run " + (dir / "full.yaml").string() + " --no-progress -o " + (dir / "out").string(), &err), 0) << err;
+  EXPECT_NE(err.find("factories[0] inserted"), std::string::npos) << err;
+  EXPECT_NE(err.find("of 5000 bodies"), std::string::npos) << err;
+  EXPECT_EQ(err.find("factories[1]"), std::string::npos) << err;  // the other one placed all 20
+}
+
 TEST(DemCli, BadScenarioFailsWithOneLineAndWritesNothing) {
   pb::test::TempDir dir;
   write_text(dir / "bad.yaml", scenario(0.01) + "colour: blue\n");

@@ -216,6 +216,11 @@ TEST(MeshInput, CliFailsCleanlyAndWritesNothing) {
   std::string err;
   EXPECT_NE(pb::test::run_cli(fmt::format("shape {} -n 3 --units furlong", (dir / "open.stl").string()), &err), 0);
   EXPECT_NE(err.find("furlong"), std::string::npos) << err;
+  // An output folder that does not exist is refused before the clump is computed: the error
+  // comes before the mesh is even read (the mesh here is broken, and that is not reported).
+  EXPECT_NE(pb::test::run_cli(fmt::format("shape {} -n 3 -o {}", (dir / "bad.stl").string(), (dir / "nowhere" / "x.json").string()),
+                              &err), 0);
+  EXPECT_NE(err.find("directory '" + (dir / "nowhere").string() + "' does not exist"), std::string::npos) << err;
 }
 
 }  // namespace

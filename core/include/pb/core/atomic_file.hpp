@@ -9,6 +9,10 @@
 
 namespace pb {
 
+/// Throws pb::Error if `path`'s folder does not exist: call before the work whose result goes
+/// there, so a typo in -o costs nothing.
+void require_output_folder(const std::filesystem::path& path);
+
 /// Writes `content` to `path` atomically. Throws pb::Error naming the path on failure.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
 

@@ -78,6 +78,8 @@ class Simulation {
   bool factories_done() const;
   /// Mass inserted so far by factory f [kg].
   double factory_mass(int f) const;
+  /// Bodies inserted so far by factory f.
+  long factory_count(int f) const;
   /// Current displacement of wall w from its rest position.
   Eigen::Vector3d wall_displacement(int w) const;
   /// Adds a body now (used by tests and lab tests); returns its index. Body indices change
