@@ -95,6 +95,35 @@ TEST(LabCli, HeapResumesBitForBit) {
   EXPECT_NE(err.find("are from different times"), std::string::npos) << err;
 }
 
+// The held-out case of issue 16: a heap on two threads, stopped mid-pour and resumed. 1,098
+// beads: above the engine's one-thread limit and sorted in space as they are fed in.
+TEST(LabCli, HeapResumesBitForBitOnTwoThreads) {
+  test::TempDir dir;
+  auto config = [&](double max_time) {
+    return kBeads2mm + fmt::format("seed: 5\n"
+                                   "heap:\n"
+                                   "  box: {{width: 0.08, depth: 0.016, height: 0.06, material: perspex}}\n"
+                                   "  funnel: false\n"
+                                   "  feed_region: {{min: [0.035, 0.002, 0.04], max: [0.045, 0.014, 0.058]}}\n"
+                                   "  feed: [{{shape: bead, material: glass, mass_rate: 0.1, total_mass: 0.0115}}]\n"
+                                   "  settle: {{speed: 0.01, time: 0.05}}\n"
+                                   "  max_time: {}\n", max_time);
+  };
+  const auto cfg = (dir / "heap.yaml").string();
+  std::string err;
+  test::write_text(cfg, config(3.0));
+  ASSERT_EQ(test::run_cli("heap " + cfg + " --threads 2 --no-progress -o " + (dir / "whole").string(), &err), 0) << err;
+  test::write_text(cfg, config(0.2134));  // mid-pour, off the checkpoint grid
+  ASSERT_EQ(test::run_cli("heap " + cfg + " --threads 2 --no-progress -o " + (dir / "split").string(), &err), 0) << err;
+  test::write_text(cfg, config(3.0));
+  ASSERT_EQ(test::run_cli("heap " + cfg + " --threads 2 --no-progress --resume -o " + (dir / "split").string(), &err), 0) << err;
+  const auto a = read_json(dir / "whole" / "heap.json"), b = read_json(dir / "split" / "heap.json");
+  ASSERT_GT(a["run"]["spheres"].get<long>(), 1000);
+  EXPECT_EQ(a["run"]["threads"], 2);
+  EXPECT_EQ(test::read_text(dir / "whole" / "particles_final.csv"), test::read_text(dir / "split" / "particles_final.csv"));
+  EXPECT_EQ(a["angle_of_repose_deg"], b["angle_of_repose_deg"]);
+}
+
 TEST(LabCli, PackIsARandomPacking) {
   test::TempDir dir;
   test::write_text(dir / "pack.yaml", kBeads2mm +
