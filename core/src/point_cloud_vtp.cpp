@@ -4,11 +4,13 @@
 #include <fmt/format.h>
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkStringArray.h>
 #include <vtkXMLPolyDataWriter.h>
 
 #include "pb/core/atomic_file.hpp"
@@ -52,6 +54,13 @@ void write_point_cloud_vtp(const std::filesystem::path& path, const PointCloud& 
     poly->GetPointData()->AddArray(a);
   }
   if (!cloud.active_scalars.empty()) poly->GetPointData()->SetActiveScalars(cloud.active_scalars.c_str());
+  for (const auto& [name, values] : cloud.field_strings) {
+    vtkNew<vtkStringArray> a;
+    a->SetName(name.c_str());
+    a->SetNumberOfValues(static_cast<vtkIdType>(values.size()));
+    for (std::size_t i = 0; i < values.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), values[i]);
+    poly->GetFieldData()->AddArray(a);
+  }
   write_file_atomic_via(path, [&](const std::filesystem::path& tmp) {
     vtkNew<vtkXMLPolyDataWriter> writer;
     writer->SetFileName(tmp.c_str());

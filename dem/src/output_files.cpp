@@ -43,12 +43,17 @@ void write_spheres_vtp(const std::filesystem::path& path, const Simulation& sim)
   cloud.points = e.x;
   std::vector<Eigen::Vector3d> velocity(e.size());
   std::vector<int> particle(e.size()), material(e.size());
+  std::vector<double> diameter(e.size());
   for (std::size_t k = 0; k < e.size(); ++k) {
     velocity[k] = b.v[e.body[k]];
     particle[k] = static_cast<int>(b.id[e.body[k]]);
     material[k] = b.material[e.body[k]];
+    diameter[k] = 2.0 * e.r[k];
   }
-  cloud.scalars = {{"radius", e.r}};
+  std::vector<std::string> names;  // material_names[id]: the name of `material` id
+  for (std::size_t m = 0; m < sim.scenario().materials.size(); ++m) names.push_back(sim.scenario().materials.material(m).name);
+  cloud.field_strings = {{"material_names", names}};
+  cloud.scalars = {{"radius", e.r}, {"diameter", diameter}};
   cloud.vectors = {{"velocity", velocity}};
   cloud.integers = {{"particle", particle}, {"material", material}};
   cloud.active_scalars = "radius";

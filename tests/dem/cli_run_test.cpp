@@ -1,7 +1,9 @@
 // `powderbench dem run` end to end: outputs, resume equals the uninterrupted run, errors.
 #include <gtest/gtest.h>
 #include <vtkNew.h>
+#include <vtkFieldData.h>
 #include <vtkPointData.h>
+#include <vtkStringArray.h>
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
 
@@ -55,6 +57,13 @@ TEST(DemCli, RunWritesEveryOutput) {
   reader->Update();
   EXPECT_EQ(reader->GetOutput()->GetNumberOfPoints(), 80);
   EXPECT_NE(reader->GetOutput()->GetPointData()->GetArray("radius"), nullptr);
+  auto* diameter = reader->GetOutput()->GetPointData()->GetArray("diameter");
+  ASSERT_NE(diameter, nullptr);
+  EXPECT_DOUBLE_EQ(diameter->GetTuple1(0), 2 * reader->GetOutput()->GetPointData()->GetArray("radius")->GetTuple1(0));
+  auto* names = vtkStringArray::SafeDownCast(reader->GetOutput()->GetFieldData()->GetAbstractArray("material_names"));
+  ASSERT_NE(names, nullptr);
+  ASSERT_EQ(names->GetNumberOfValues(), 1);
+  EXPECT_EQ(names->GetValue(0), "g");
   const std::string pvd = read_text(dir / "out" / "spheres.pvd");
   int datasets = 0;
   for (std::size_t p = pvd.find("<DataSet"); p != std::string::npos; p = pvd.find("<DataSet", p + 1)) ++datasets;

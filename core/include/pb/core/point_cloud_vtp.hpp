@@ -16,6 +16,9 @@ struct PointCloud {
   std::vector<std::pair<std::string, std::vector<int>>> integers;             ///< one value per point
   std::vector<std::pair<std::string, std::vector<Eigen::Vector3d>>> vectors;  ///< one vector per point
   std::string active_scalars;  ///< array ParaView colours/scales by default
+  /// Field data (not per point): named lists of strings, e.g. the material names indexed by
+  /// a per-point integer id.
+  std::vector<std::pair<std::string, std::vector<std::string>>> field_strings;
 };
 
 /// Writes `cloud` with one vertex cell per point. Throws pb::Error naming the path.
