@@ -136,13 +136,17 @@ struct PourArgs {
   std::string bed, json;
 };
 
+/// "10000 spheres (d = 1 mm)" or "2000 5-sphere clumps", for the first line of a pour bench.
+std::string pour_bodies(const PourArgs& a) {
+  return a.clumps > 0 ? fmt::format("{} 5-sphere clumps", a.clumps) : fmt::format("{} spheres (d = 1 mm)", a.spheres);
+}
+std::string busy_note(const PourArgs& a) { return a.busy ? fmt::format(", {} busy process(es) running", a.busy) : ""; }
+
 /// --whole: each thread count pours from insertion for --steps steps, once, timed whole.
 int bench_whole_pour(const PourArgs& a) {
   const bool clumps = a.clumps > 0;
   const long bodies = clumps ? a.clumps : a.spheres;
-  fmt::print("pour from insertion: {} {} rained into the box, {} steps timed whole{}\n", bodies,
-             clumps ? "5-sphere clumps" : "spheres (d = 1 mm)", a.steps,
-             a.busy ? fmt::format(", {} busy process(es) running", a.busy) : "");
+  fmt::print("pour from insertion: {} rained into the box, {} steps timed whole{}\n", pour_bodies(a), a.steps, busy_note(a));
   fmt::print("{:>8} {:>10} {:>12} {:>14} {:>10}\n", "threads", "bodies", "wall_s", "sphere-steps/s", "speed-up");
   const BusyCores busy(a.busy);
   nlohmann::json rows = nlohmann::json::array();
@@ -173,9 +177,8 @@ int bench_pour(const PourArgs& a) {
   const bool clumps = a.clumps > 0;
   const long bodies = clumps ? a.clumps : a.spheres;
   if (a.whole) return bench_whole_pour(a);
-  fmt::print("pour: {} {}, settle {:.3g} s, then the best of {} x {} timed steps{}\n", bodies,
-             clumps ? "5-sphere clumps" : "spheres (d = 1 mm)", a.settle, a.repeat, a.steps,
-             a.busy ? fmt::format(", {} busy process(es) running", a.busy) : "");
+  fmt::print("pour: {}, settle {:.3g} s, then the best of {} x {} timed steps{}\n", pour_bodies(a), a.settle, a.repeat,
+             a.steps, busy_note(a));
   const BusyCores busy(a.busy);
   // Sleeping OpenMP threads wake in ~25 µs per parallel region instead of ~3 µs spinning:
   // multi-thread rows then measure the wake-ups (scripts/test.sh sets PASSIVE for tests).

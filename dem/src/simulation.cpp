@@ -21,7 +21,7 @@ void Simulation::Impl::setup() {
   sc.check();
   dt = resolve_time_step(sc);
   rng.seed(sc.seed);
-  const double rmax = largest_element_radius(sc);
+  rmax = largest_element_radius(sc);
   double jkr = 0.0;
   for (std::size_t a = 0; a < sc.materials.size(); ++a)
     for (std::size_t c = 0; c < sc.materials.size(); ++c)
@@ -153,7 +153,7 @@ void Simulation::Impl::sort_bodies_spatially() {
   if (nb < kSortMin) return;
   Eigen::AlignedBox3d box;
   for (const auto& x : b.x) box.extend(x);
-  const double h = std::max(2.0 * largest_element_radius(sc), 1e-9 * std::max(1.0, box.sizes().maxCoeff()));
+  const double h = std::max(2.0 * rmax, 1e-9 * std::max(1.0, box.sizes().maxCoeff()));
   const Eigen::Array3d n = (box.sizes() / h).array().floor() + 1.0;
   std::vector<std::pair<double, int>> key(nb);  // cell index (exact in a double up to 2⁵³ cells)
   for (std::size_t i = 0; i < nb; ++i) {
@@ -186,7 +186,7 @@ void Simulation::Impl::rebuild() {
         meshes[m].grid.query(p, e.r[i] + reach, tris);
         for (int f : tris)
           if ((closest_point_on_triangle(mesh, f, p).point - p).norm() < e.r[i] + reach)
-            cand.push_back(static_cast<int>(m << 24) | f);
+            cand.push_back(candidate_key(m, f));
       }
     }
   }
@@ -224,7 +224,6 @@ void Simulation::Impl::remove_escaped() {
 
 double Simulation::Impl::energy_scale() const {
   double m = 0.0, v2 = 0.0;
-  const double rmax = largest_element_radius(sc);
   for (double x : b.mass) m += x;
   for (const auto& p : sc.particles) v2 = std::max(v2, p.velocity.squaredNorm());
   for (const auto& f : sc.factories) v2 = std::max(v2, f.velocity.squaredNorm());

@@ -248,11 +248,13 @@ std::string inconsistency(const State& m) {
   auto triangles = [&](std::size_t mesh) { return static_cast<long>(m.sc.walls[m.meshes[mesh].wall].mesh.faces.size()); };
   for (const auto& row : m.mesh_candidates)
     for (int key : row)
-      if (key < 0 || static_cast<std::size_t>(key >> 24) >= nmesh || (key & 0xFFFFFF) >= triangles(key >> 24))
+      if (key < 0 || static_cast<std::size_t>(candidate_mesh(key)) >= nmesh ||
+          candidate_triangle(key) >= triangles(candidate_mesh(key)))
         return "a mesh candidate triangle out of range";
   for (const auto& row : m.mesh_memory)
     for (const auto& mem : row)
-      if (mem.key < 0 || static_cast<std::size_t>(mem.key >> 32) >= nmesh || (mem.key & 0xFFFFFFFF) >= triangles(mem.key >> 32))
+      if (mem.key < 0 || static_cast<std::size_t>(memory_mesh(mem.key)) >= nmesh ||
+          memory_triangle(mem.key) >= triangles(memory_mesh(mem.key)))
         return "a mesh contact's triangle out of range";
   if (m.factories.size() != m.sc.factories.size()) return "the factory count";
   // Thread shares (none, or a complete partition of these elements and bodies).

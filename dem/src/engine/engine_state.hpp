@@ -52,9 +52,18 @@ struct MeshWall {
 };
 
 struct MeshContactMemory {
-  long key;  ///< (mesh wall index << 32) | triangle
+  long key;  ///< memory_key(mesh, triangle)
   ContactHistory history;
 };
+
+/// Keys of a mesh triangle: (mesh << 24 | triangle) in the candidate lists, (mesh << 32 |
+/// triangle) in the contact memory.
+inline int candidate_key(std::size_t mesh, int triangle) { return static_cast<int>(mesh << 24) | triangle; }
+inline int candidate_mesh(int key) { return key >> 24; }
+inline int candidate_triangle(int key) { return key & 0xFFFFFF; }
+inline long memory_key(std::size_t mesh, int triangle) { return (static_cast<long>(mesh) << 32) | triangle; }
+inline long memory_mesh(long key) { return key >> 32; }
+inline long memory_triangle(long key) { return key & 0xFFFFFFFF; }
 
 /// A listed pair: element i and its index k in the neighbour list.
 struct PairRef {
@@ -88,6 +97,7 @@ class TeamTuner {
   static constexpr int kWindow = 24, kSkip = 4;  // steps per probe, of which the first are not timed
   static constexpr long kFirstInterval = 256, kLongestInterval = 8192;
   void start(int threads);
+  int next_candidate(int from) const;  // first candidate index ≥ from other than the current team, or −1
   int threads_ = 0, current_ = 0, last_ = 0;
   std::vector<int> candidates_;
   int probing_ = -1;  // index into candidates_, or −1
@@ -134,6 +144,7 @@ struct Simulation::Impl {
   // ---- neighbours --------------------------------------------------------------------
   NeighbourList nl;
   double skin = 0.0, reach = 0.0;
+  double rmax = 0.0;  // largest element radius any body can have (largest_element_radius)
   double adhesion_work = 0.0;  // per body, for the blow-up check's energy scale (JKR)
   bool rebuild_needed = true;
   std::vector<int> pending_new_to_old;
@@ -143,7 +154,7 @@ struct Simulation::Impl {
   std::vector<MeshWall> meshes;
   std::vector<ContactHistory> plane_history;              // element × plane
   std::vector<std::uint8_t> plane_active;                 // element × plane: history in use
-  std::vector<std::vector<int>> mesh_candidates;          // element → (mesh << 24 | tri) keys
+  std::vector<std::vector<int>> mesh_candidates;          // element → candidate_key(mesh, tri)
   std::vector<std::vector<MeshContactMemory>> mesh_memory;
   std::vector<Eigen::Vector3d> mesh_ref_disp;             // mesh displacements at the last build
   std::vector<int> plane_cand_offset, plane_cand;         // element → planes within reach (CSR)
@@ -290,7 +301,6 @@ struct Simulation::Impl {
 
   // ---- small helpers the hot loops inline --------------------------------------------
 
-  /// Keeps the entries of v whose flag in `keep` is set (stride: entries per flag).
   /// v becomes v[order[0]], v[order[1]], … (in blocks of `stride` entries).
   template <class T>
   static void permute(std::vector<T>& v, const std::vector<int>& order, std::size_t stride = 1) {
@@ -325,8 +335,7 @@ struct Simulation::Impl {
       general(*it);
   }
 
-  /// Waits until `mark` (another thread's) holds `pass`: spinning, then yielding the core.
-  /// A short spin, then a futex sleep (std::atomic::wait): a waiting thread gives its core
+  /// Waits until `mark` (another thread's) holds `pass`: a short spin, then a futex sleep (std::atomic::wait): a waiting thread gives its core
   /// back to a preempted partner instead of yielding in a loop on it.
   static void wait_for_mark(const std::atomic<int>& mark, int pass) {
     for (int spin = 0; spin < 256; ++spin)

@@ -61,9 +61,6 @@ double Simulation::Impl::next_body_mass(std::size_t f) const {
 
 void Simulation::Impl::run_factories() {
   const long attempt_every = std::max(1L, static_cast<long>(std::lround(2e-3 / dt)));
-  double rmax_all = 0.0;
-  for (const auto& s : sc.shapes) rmax_all = std::max(rmax_all, s.max_radius());
-  rmax_all = std::max(rmax_all, largest_element_radius(sc));
   for (std::size_t f = 0; f < sc.factories.size(); ++f) {
     const Factory& fd = sc.factories[f];
     FactoryState& st = factories[f];
@@ -71,11 +68,12 @@ void Simulation::Impl::run_factories() {
     // A fixed size draws nothing from the generator (runs without a distribution unchanged).
     if (st.next_scale <= 0) st.next_scale = fd.size.sample(rng);
     const Shape& shape = sc.shapes[fd.shape];
+    // Mass mode: what should be in by the next attempt.
+    const double target = std::min(fd.total_mass, fd.mass_rate * (t - fd.start + attempt_every * dt));
     long want;
     if (fd.count_mode()) {
       want = fd.count - st.inserted;
     } else {
-      const double target = std::min(fd.total_mass, fd.mass_rate * (t - fd.start + attempt_every * dt));
       const double next = next_body_mass(f);
       want = static_cast<long>(std::floor((target - st.mass) / next + 1e-9));
       if (st.mass + next > fd.total_mass * (1 + 1e-9)) want = 0;
@@ -93,9 +91,9 @@ void Simulation::Impl::run_factories() {
     for (int d = 0; d < 3; ++d)
       if (lo[d] > hi[d]) lo[d] = hi[d] = 0.5 * (fd.region_min[d] + fd.region_max[d]);
     // Elements already near the region.
-    const Eigen::Vector3d pad = Eigen::Vector3d::Constant(R + rmax_all);
+    const Eigen::Vector3d pad = Eigen::Vector3d::Constant(R + rmax);
     const Eigen::AlignedBox3d zone(fd.region_min - pad, fd.region_max + pad);
-    PlacementGrid near(zone, rmax_all);
+    PlacementGrid near(zone, rmax);
     for (std::size_t k = 0; k < e.size(); ++k)
       if (zone.contains(e.x[k])) near.add(e.x[k], e.r[k]);
     std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -103,10 +101,7 @@ void Simulation::Impl::run_factories() {
     long placed = 0;
     for (long attempt = 0; attempt < tries && placed < want; ++attempt) {
       const double scale = st.next_scale;
-      if (!fd.count_mode() && !fd.size.is_fixed()) {
-        const double target = std::min(fd.total_mass, fd.mass_rate * (t - fd.start + attempt_every * dt));
-        if (st.mass + next_body_mass(f) > target * (1 + 1e-9)) break;
-      }
+      if (!fd.count_mode() && !fd.size.is_fixed() && st.mass + next_body_mass(f) > target * (1 + 1e-9)) break;
       const Eigen::Vector3d c(lo.x() + u(rng) * (hi.x() - lo.x()), lo.y() + u(rng) * (hi.y() - lo.y()),
                               lo.z() + u(rng) * (hi.z() - lo.z()));
       const Eigen::Quaterniond q = random_orientation(rng);

@@ -25,6 +25,12 @@ void TeamTuner::start(int threads) {
   probe_.clear();
 }
 
+int TeamTuner::next_candidate(int from) const {
+  for (int k = from; k < static_cast<int>(candidates_.size()); ++k)
+    if (candidates_[k] != current_) return k;
+  return -1;
+}
+
 int TeamTuner::size(int threads) {
   if (threads != threads_) start(threads);
   last_ = fixed > 0 ? std::min(fixed, threads) : probing_ >= 0 ? candidates_[probing_] : current_;
@@ -37,8 +43,7 @@ void TeamTuner::record(double seconds) {
     if (++since_ > kSkip) steady_.push_back(seconds);
     if (steady_.size() > static_cast<std::size_t>(kWindow)) steady_.erase(steady_.begin());
     if (since_ < interval_ || steady_.size() < static_cast<std::size_t>(kWindow)) return;
-    probing_ = 0;
-    if (candidates_[probing_] == current_) ++probing_;
+    probing_ = next_candidate(0);
     probe_.clear();
     since_ = 0;
     return;
@@ -51,13 +56,8 @@ void TeamTuner::record(double seconds) {
     steady_ = probe_;
     interval_ = kFirstInterval;
     probing_ = -1;
-  } else {
-    ++probing_;
-    if (probing_ < static_cast<int>(candidates_.size()) && candidates_[probing_] == current_) ++probing_;
-    if (probing_ >= static_cast<int>(candidates_.size())) {
-      probing_ = -1;
-      interval_ = std::min(2 * interval_, kLongestInterval);
-    }
+  } else if ((probing_ = next_candidate(probing_ + 1)) < 0) {  // all tried: the current team stays
+    interval_ = std::min(2 * interval_, kLongestInterval);
   }
   probe_.clear();
   since_ = 0;

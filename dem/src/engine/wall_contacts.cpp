@@ -168,6 +168,7 @@ void Simulation::Impl::mesh_contacts(int begin, int end, Sink& sink, PairBatch& 
   if (meshes.empty()) return;
   WallLanes w(pb, !general_bodies.empty());
   std::vector<char> inherited;  // per old memory: continued by a touch this step
+  std::vector<int> same;        // per touch: the old memory of its own triangle, or −1
   auto done = [&](long key, int i, const Eigen::Vector3d& xi, bool touching) {
     if (touching) mesh_memory[i].push_back({key, ContactHistory{xi, false}});
   };
@@ -184,8 +185,8 @@ void Simulation::Impl::mesh_contacts(int begin, int end, Sink& sink, PairBatch& 
       const Eigen::Vector3d p = x - mesh_disp[m];
       touches.clear();
       for (int key : mesh_candidates[i]) {
-        if (static_cast<std::size_t>(key >> 24) != m) continue;
-        const int f = key & 0xFFFFFF;
+        if (static_cast<std::size_t>(candidate_mesh(key)) != m) continue;
+        const int f = candidate_triangle(key);
         const ClosestPoint cp = closest_point_on_triangle(wall.mesh, f, p);
         const double dist = (p - cp.point).norm();
         if (dist < pi.r + reach && dist > 0.0) touches.push_back({f, cp, dist});
@@ -194,24 +195,24 @@ void Simulation::Impl::mesh_contacts(int begin, int end, Sink& sink, PairBatch& 
       const PairLaw& law = sc.materials.law(elem_material[i], wall.material);
       // A contact that moved to a neighbouring triangle keeps its spring: the memories of
       // this mesh that no touch continues go to touches of triangles sharing a vertex.
+      same.assign(touches.size(), -1);
       inherited.assign(old.size(), 0);
-      for (std::size_t o = 0; o < old.size(); ++o)
-        for (const auto& tch : touches)
-          if (old[o].key == ((static_cast<long>(m) << 32) | tch.triangle)) inherited[o] = 1;
-      for (const auto& tch : touches) {
-        const long key = (static_cast<long>(m) << 32) | tch.triangle;
+      for (std::size_t t = 0; t < touches.size(); ++t)
+        for (std::size_t o = 0; o < old.size(); ++o)
+          if (old[o].key == memory_key(m, touches[t].triangle)) same[t] = static_cast<int>(o), inherited[o] = 1;
+      for (std::size_t t = 0; t < touches.size(); ++t) {
+        const MeshTouch& tch = touches[t];
+        const long key = memory_key(m, tch.triangle);
         const Eigen::Vector3d n = (p - tch.cp.point) / tch.distance;
         ContactHistory h;
-        bool found = false;
-        for (const auto& o : old)
-          if (o.key == key) h = o.history, found = true;
-        for (std::size_t o = 0; o < old.size() && !found; ++o)
-          if (!inherited[o] && (old[o].key >> 32) == static_cast<long>(m) &&
-              triangles_share_a_vertex(wall.mesh, static_cast<int>(old[o].key & 0xFFFFFFFF), tch.triangle)) {
+        if (same[t] >= 0) h = old[same[t]].history;
+        for (std::size_t o = 0; o < old.size() && same[t] < 0; ++o)
+          if (!inherited[o] && memory_mesh(old[o].key) == static_cast<long>(m) &&
+              triangles_share_a_vertex(wall.mesh, static_cast<int>(memory_triangle(old[o].key)), tch.triangle)) {
             h = old[o].history;
             h.xi = rotated_into_plane(h.xi, n);
             inherited[o] = 1;
-            found = true;
+            break;
           }
         const double delta = pi.r - tch.distance;
         if (contact_apart(delta, law) && !h.bonded) continue;
