@@ -44,16 +44,6 @@ struct Threads {
   int previous;
 };
 
-void expect_identical(const Simulation& a, const Simulation& b) {
-  ASSERT_EQ(a.bodies().size(), b.bodies().size());
-  for (std::size_t i = 0; i < a.bodies().size(); ++i) {
-    ASSERT_EQ(a.bodies().x[i], b.bodies().x[i]) << "body " << i;
-    ASSERT_EQ(a.bodies().v[i], b.bodies().v[i]) << "body " << i;
-    ASSERT_EQ(a.bodies().L[i], b.bodies().L[i]) << "body " << i;
-  }
-  EXPECT_EQ(a.time(), b.time());
-}
-
 // The force sums run in the threads' shares made at the last neighbour build; a resume that
 // made them anew from the contacts at the checkpoint summed in another order.
 TEST(Checkpoint, ResumeOnTwoThreadsIsBitForBit) {

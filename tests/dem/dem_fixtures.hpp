@@ -1,8 +1,10 @@
 #pragma once
 // Small scenarios built in code for the DEM tests.
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "pb/dem/scenario.hpp"
 #include "pb/dem/simulation.hpp"
@@ -36,6 +38,15 @@ inline Wall plane_wall(const Eigen::Vector3d& point, const Eigen::Vector3d& norm
   return w;
 }
 
+/// A triangle-mesh wall.
+inline Wall mesh_wall(pb::TriMesh mesh, int material = 1) {
+  Wall w;
+  w.kind = Wall::Kind::mesh;
+  w.mesh = std::move(mesh);
+  w.material = material;
+  return w;
+}
+
 /// A closed axis-aligned box holding the particles inside.
 inline Wall box_wall(const Eigen::Vector3d& min, const Eigen::Vector3d& max, int material = 1) {
   Wall w;
@@ -53,6 +64,19 @@ inline Particle ball(const Eigen::Vector3d& x, const Eigen::Vector3d& v = Eigen:
   p.position = x;
   p.velocity = v;
   return p;
+}
+
+/// Two runs bit for bit: every body's position, velocity, orientation and angular
+/// momentum, and the clock.
+inline void expect_identical(const Simulation& a, const Simulation& b) {
+  ASSERT_EQ(a.bodies().size(), b.bodies().size());
+  for (std::size_t i = 0; i < a.bodies().size(); ++i) {
+    ASSERT_EQ(a.bodies().x[i], b.bodies().x[i]) << "body " << i;
+    ASSERT_EQ(a.bodies().v[i], b.bodies().v[i]) << "body " << i;
+    ASSERT_EQ(a.bodies().q[i].coeffs(), b.bodies().q[i].coeffs()) << "body " << i;
+    ASSERT_EQ(a.bodies().L[i], b.bodies().L[i]) << "body " << i;
+  }
+  EXPECT_EQ(a.time(), b.time());
 }
 
 }  // namespace pb::dem::test

@@ -36,16 +36,6 @@ Scenario pour() {
   return s;
 }
 
-void expect_identical(const Simulation& a, const Simulation& b) {
-  ASSERT_EQ(a.bodies().size(), b.bodies().size());
-  for (std::size_t i = 0; i < a.bodies().size(); ++i) {
-    ASSERT_EQ(a.bodies().x[i], b.bodies().x[i]) << "body " << i;
-    ASSERT_EQ(a.bodies().v[i], b.bodies().v[i]) << "body " << i;
-    ASSERT_EQ(a.bodies().q[i].coeffs(), b.bodies().q[i].coeffs()) << "body " << i;
-  }
-  EXPECT_EQ(a.time(), b.time());
-}
-
 TEST(Engine, SameSeedSameResult) {
   Simulation a(pour()), b(pour());
   for (int i = 0; i < 3000; ++i) {
@@ -148,12 +138,10 @@ TEST(Engine, RemovalKeepsTheOthersAndTheirContacts) {
   Scenario s = base_scenario(in, r);
   s.gravity = {0, 0, -9.81};
   s.domain = Eigen::AlignedBox3d(Eigen::Vector3d(-1, -1, -0.005), Eigen::Vector3d(1, 1, 1));
-  Wall ledge;  // a floor under x > 0 only: bodies at x < 0 fall out of the domain
-  ledge.kind = Wall::Kind::mesh;
-  ledge.material = 1;
-  ledge.mesh.vertices = {{0, -0.01, 0}, {0.01, -0.01, 0}, {0.01, 0.01, 0}, {0, 0.01, 0}};
-  ledge.mesh.faces = {{0, 1, 2}, {0, 2, 3}};
-  s.walls.push_back(ledge);
+  pb::TriMesh ledge;  // a floor under x > 0 only: bodies at x < 0 fall out of the domain
+  ledge.vertices = {{0, -0.01, 0}, {0.01, -0.01, 0}, {0.01, 0.01, 0}, {0, 0.01, 0}};
+  ledge.faces = {{0, 1, 2}, {0, 2, 3}};
+  s.walls.push_back(mesh_wall(ledge));
   s.particles.push_back(ball({-0.003, 0, 2 * r}));      // falls
   s.particles.push_back(ball({0.003, 0, r}));           // rests on the ledge
   s.particles.push_back(ball({0.003, 0, 3 * r}));       // rests on the one below

@@ -61,30 +61,42 @@ TEST(LabCli, SmallHeapConservesMassAndHasASlope) {
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "funnel.stl"));
 }
 
+/// The heap of `heap_section` (its `max_time: {}` filled in) run whole to 3 s in dir/whole,
+/// and stopped at `stop` s in dir/split, then resumed there to 3 s; `flags` for every run.
+/// The config is dir/heap.yaml.
+void heap_whole_and_resumed(const test::TempDir& dir, const std::string& heap_section, double stop,
+                            const std::string& flags) {
+  const auto cfg = (dir / "heap.yaml").string();
+  auto write = [&](double max_time) { test::write_text(cfg, kBeads2mm + fmt::format(fmt::runtime(heap_section), max_time)); };
+  std::string err;
+  write(3.0);
+  ASSERT_EQ(test::run_cli("heap " + cfg + flags + " --no-progress -o " + (dir / "whole").string(), &err), 0) << err;
+  write(stop);
+  ASSERT_EQ(test::run_cli("heap " + cfg + flags + " --no-progress -o " + (dir / "split").string(), &err), 0) << err;
+  write(3.0);
+  ASSERT_EQ(test::run_cli("heap " + cfg + flags + " --no-progress --resume -o " + (dir / "split").string(), &err), 0) << err;
+}
+
 TEST(LabCli, HeapResumesBitForBit) {
   test::TempDir dir;
-  auto config = [&](double max_time) {
-    return kBeads2mm + fmt::format("seed: 5\n"
-                                   "heap:\n"
-                                   "  box: {{width: 0.05, depth: 0.016, height: 0.04, material: perspex}}\n"
-                                   "  funnel: {{top_diameter: 0.035, outlet_diameter: 0.013, stem_length: 0.004, outlet_height: 0.03}}\n"
-                                   "  feed: [{{shape: bead, material: glass, mass_rate: 0.03, total_mass: 0.0012}}]\n"
-                                   "  settle: {{speed: 0.01, time: 0.05}}\n"
-                                   "  max_time: {}\n", max_time);
-  };
-  const auto cfg = (dir / "heap.yaml").string();
-  std::string err;
-  test::write_text(cfg, config(3.0));
-  ASSERT_EQ(test::run_cli("heap " + cfg + " --no-progress -o " + (dir / "whole").string(), &err), 0) << err;
-  test::write_text(cfg, config(0.1234));  // "interrupted" mid-pour, off the checkpoint grid
-  ASSERT_EQ(test::run_cli("heap " + cfg + " --no-progress -o " + (dir / "split").string(), &err), 0) << err;
-  test::write_text(cfg, config(3.0));
-  ASSERT_EQ(test::run_cli("heap " + cfg + " --no-progress --resume -o " + (dir / "split").string(), &err), 0) << err;
+  ASSERT_NO_FATAL_FAILURE(heap_whole_and_resumed(
+      dir,
+      "seed: 5\n"
+      "heap:\n"
+      "  box: {{width: 0.05, depth: 0.016, height: 0.04, material: perspex}}\n"
+      "  funnel: {{top_diameter: 0.035, outlet_diameter: 0.013, stem_length: 0.004, outlet_height: 0.03}}\n"
+      "  feed: [{{shape: bead, material: glass, mass_rate: 0.03, total_mass: 0.0012}}]\n"
+      "  settle: {{speed: 0.01, time: 0.05}}\n"
+      "  max_time: {}\n",
+      0.1234,  // "interrupted" mid-pour, off the checkpoint grid
+      ""));
+  const std::string cfg = (dir / "heap.yaml").string();
   EXPECT_EQ(test::read_text(dir / "whole" / "particles_final.csv"), test::read_text(dir / "split" / "particles_final.csv"));
   const auto a = read_json(dir / "whole" / "heap.json"), b = read_json(dir / "split" / "heap.json");
   EXPECT_EQ(a["angle_of_repose_deg"], b["angle_of_repose_deg"]);
   EXPECT_EQ(a["discharge"], b["discharge"]);
   EXPECT_EQ(a["outlet"], b["outlet"]);
+  std::string err;
   EXPECT_EQ(test::run_cli("heap " + cfg + " --no-progress --resume -o " + (dir / "none").string(), &err), 1);
   EXPECT_NE(err.find("--resume: no checkpoint.bin"), std::string::npos) << err;
   // A state file from another time than the checkpoint (a save interrupted between the two).
@@ -99,24 +111,17 @@ TEST(LabCli, HeapResumesBitForBit) {
 // beads: above the engine's one-thread limit and sorted in space as they are fed in.
 TEST(LabCli, HeapResumesBitForBitOnTwoThreads) {
   test::TempDir dir;
-  auto config = [&](double max_time) {
-    return kBeads2mm + fmt::format("seed: 5\n"
-                                   "heap:\n"
-                                   "  box: {{width: 0.08, depth: 0.016, height: 0.06, material: perspex}}\n"
-                                   "  funnel: false\n"
-                                   "  feed_region: {{min: [0.035, 0.002, 0.04], max: [0.045, 0.014, 0.058]}}\n"
-                                   "  feed: [{{shape: bead, material: glass, mass_rate: 0.1, total_mass: 0.0115}}]\n"
-                                   "  settle: {{speed: 0.01, time: 0.05}}\n"
-                                   "  max_time: {}\n", max_time);
-  };
-  const auto cfg = (dir / "heap.yaml").string();
-  std::string err;
-  test::write_text(cfg, config(3.0));
-  ASSERT_EQ(test::run_cli("heap " + cfg + " --threads 2 --no-progress -o " + (dir / "whole").string(), &err), 0) << err;
-  test::write_text(cfg, config(0.2134));  // mid-pour, off the checkpoint grid
-  ASSERT_EQ(test::run_cli("heap " + cfg + " --threads 2 --no-progress -o " + (dir / "split").string(), &err), 0) << err;
-  test::write_text(cfg, config(3.0));
-  ASSERT_EQ(test::run_cli("heap " + cfg + " --threads 2 --no-progress --resume -o " + (dir / "split").string(), &err), 0) << err;
+  ASSERT_NO_FATAL_FAILURE(heap_whole_and_resumed(dir,
+                         "seed: 5\n"
+                         "heap:\n"
+                         "  box: {{width: 0.08, depth: 0.016, height: 0.06, material: perspex}}\n"
+                         "  funnel: false\n"
+                         "  feed_region: {{min: [0.035, 0.002, 0.04], max: [0.045, 0.014, 0.058]}}\n"
+                         "  feed: [{{shape: bead, material: glass, mass_rate: 0.1, total_mass: 0.0115}}]\n"
+                         "  settle: {{speed: 0.01, time: 0.05}}\n"
+                         "  max_time: {}\n",
+                         0.2134,  // mid-pour, off the checkpoint grid
+                         " --threads 2"));
   const auto a = read_json(dir / "whole" / "heap.json"), b = read_json(dir / "split" / "heap.json");
   ASSERT_GT(a["run"]["spheres"].get<long>(), 1000);
   EXPECT_EQ(a["run"]["threads"], 2);

@@ -53,15 +53,7 @@ double incline_acceleration(double theta, double mu, double mu_r, double cell = 
   s.gravity = {0, 0, -kG};
   const Eigen::Vector3d n(-std::sin(theta), 0, std::cos(theta));  // slope falls towards +x
   const Eigen::Vector3d down(-std::cos(theta), 0, -std::sin(theta));  // unit vector down-slope
-  if (cell > 0) {
-    Wall w;
-    w.kind = Wall::Kind::mesh;
-    w.material = 1;
-    w.mesh = triangulated_plane(n, down, cell);
-    s.walls.push_back(w);
-  } else {
-    s.walls.push_back(plane_wall({0, 0, 0}, n));
-  }
+  s.walls.push_back(cell > 0 ? mesh_wall(triangulated_plane(n, down, cell)) : plane_wall({0, 0, 0}, n));
   // Resting on the slope, at its static overlap.
   const double mass = 2500 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const PairLaw law = s.materials.law(0, 1);
@@ -215,11 +207,7 @@ TEST(MeshWall, NormalForceIsSmoothAcrossASharedEdge) {
   const double r = 0.5e-3;
   Scenario s = base_scenario(in, r);
   s.gravity = {0, 0, -kG};
-  Wall w;
-  w.kind = Wall::Kind::mesh;
-  w.material = 1;
-  w.mesh = square_floor(5e-3);
-  s.walls.push_back(w);
+  s.walls.push_back(mesh_wall(square_floor(5e-3)));
   const double mass = 2500 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double delta = std::pow(mass * kG / (4.0 / 3.0 * s.materials.law(0, 1).E_star * std::sqrt(r)), 2.0 / 3.0);
   // Slides (frictionless) across the diagonal edge y = x.
