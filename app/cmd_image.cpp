@@ -175,7 +175,7 @@ void add_image_command(CLI::App& app, Action& action) {
       const std::filesystem::path out =
           b->out.empty() ? std::filesystem::path(b->table).parent_path() / (std::filesystem::path(b->table).stem().string() + "_bins3d.json")
                          : std::filesystem::path(b->out);
-      write_file_atomic(out, report.dump(2) + "\n");
+      write_bins3d(out, report);
       log::info("image bins3d: {} particles, {} of {} bins used; {}", set.particles.size(), report["bins_used"].get<long>(),
                 report["bins_total"].get<long>(), out.string());
       print_summary(report);

@@ -12,6 +12,7 @@
 #include "pb/core/units.hpp"
 #include "pb/shapegen/clump_builder.hpp"
 #include "pb/shapegen/clump_io.hpp"
+#include "pb/shapegen/sweep_report.hpp"
 #include "pb/shapegen/mesh_io.hpp"
 
 namespace pb::app {
@@ -96,9 +97,11 @@ int run_shape(const ShapeArgs& a) {
   if (!a.sweep.empty()) {
     const auto [lo, hi] = parse_sweep(a.sweep);
     nlohmann::json rows = nlohmann::json::array();
+    std::vector<Clump> clumps;
     print_header();
     for (int n = lo; n <= hi; ++n) {
       rec.clump = builder.build(n);
+      clumps.push_back(rec.clump);
       print_row(rec.clump);
       auto j = clump_to_json(rec);
       rows.push_back({{"n_spheres", n}, {"quality", j["quality"]}, {"clump", j["clump"]},
@@ -107,6 +110,7 @@ int run_shape(const ShapeArgs& a) {
     nlohmann::json doc = clump_to_json(rec);  // the last (largest N) clump, plus all rows
     doc["sweep"] = rows;
     write_file_atomic(out, doc.dump(2) + "\n");
+    write_sweep_report(out, clumps);
   } else {
     if (a.target_iou > 0.0) rec.clump = builder.build_for_iou(a.target_iou, a.max_spheres);
     else rec.clump = builder.build(a.spheres);

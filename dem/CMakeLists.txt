@@ -24,6 +24,8 @@ add_library(pb_dem STATIC
   src/engine/checkpoint.cpp
   src/engine/team_tuner.cpp
   src/run.cpp
+  src/snapshots.cpp
+  src/wall_geometry.cpp
   src/output_files.cpp
   src/state_tables.cpp)
 target_include_directories(pb_dem PUBLIC include PRIVATE src)

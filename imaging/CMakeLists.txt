@@ -17,4 +17,4 @@ add_library(pb_imaging STATIC
   src/bins3d.cpp)
 target_include_directories(pb_imaging PUBLIC include PRIVATE src)
 target_link_libraries(pb_imaging PUBLIC pb_core Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE pb_warnings ${STB_LIBRARY} ${OSMESA_LIBRARY})
+  PRIVATE pb_warnings pb_plot ${STB_LIBRARY} ${OSMESA_LIBRARY})

@@ -11,6 +11,7 @@ add_library(pb_lab STATIC
   src/parameter_set.cpp
   src/run_loop.cpp
   src/lab_outputs.cpp
+  src/lab_plots.cpp
   src/heap.cpp
   src/pack.cpp
   src/drop.cpp
@@ -19,4 +20,4 @@ add_library(pb_lab STATIC
   src/lab_tests.cpp
   src/measure_file.cpp)
 target_include_directories(pb_lab PUBLIC include PRIVATE src)
-target_link_libraries(pb_lab PUBLIC pb_dem pb_core nlohmann_json::nlohmann_json PRIVATE pb_warnings OpenMP::OpenMP_CXX)
+target_link_libraries(pb_lab PUBLIC pb_dem pb_core nlohmann_json::nlohmann_json PRIVATE pb_warnings pb_plot OpenMP::OpenMP_CXX)

@@ -13,11 +13,12 @@ add_library(pb_shapegen STATIC
   src/clump_builder.cpp
   src/clump_io.cpp
   src/export_vtk.cpp
+  src/sweep_report.cpp
   src/synthetic_grains.cpp)
 target_include_directories(pb_shapegen PUBLIC include PRIVATE src)
 target_link_libraries(pb_shapegen
   PUBLIC pb_core Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE pb_warnings pb_vtkio CGAL::CGAL NLopt::nlopt_cxx OpenMP::OpenMP_CXX)
+  PRIVATE pb_warnings pb_plot pb_vtkio CGAL::CGAL NLopt::nlopt_cxx OpenMP::OpenMP_CXX)
 # CGAL's headers need no -frounding-math with Epick; keep its TUs at -O2 to save memory.
 set_source_files_properties(src/mesh_check.cpp src/mesh_query.cpp src/medial_axis.cpp
   PROPERTIES COMPILE_OPTIONS "-O2")

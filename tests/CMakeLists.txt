@@ -22,6 +22,7 @@ add_executable(pb_dem_tests
   dem/engine_test.cpp
   dem/checkpoint_test.cpp
   dem/size_distribution_test.cpp
+  dem/wall_geometry_test.cpp
   dem/scenario_file_test.cpp
   dem/cli_run_test.cpp
   dem/lab_measure_test.cpp
@@ -36,9 +37,10 @@ gtest_discover_tests(pb_dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 add_executable(pb_imaging_tests
   imaging/pixel_analysis_test.cpp
   imaging/bins3d_test.cpp
-  imaging/render_test.cpp)
+  imaging/render_test.cpp
+  imaging/plot_test.cpp)
 target_include_directories(pb_imaging_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pb_imaging_tests PRIVATE pb_imaging pb_core GTest::gtest_main pb_warnings fmt::fmt)
+target_link_libraries(pb_imaging_tests PRIVATE pb_imaging pb_plot pb_core GTest::gtest_main pb_warnings fmt::fmt)
 add_dependencies(pb_imaging_tests powderbench)
 target_compile_definitions(pb_imaging_tests PRIVATE PB_CLI="$<TARGET_FILE:powderbench>")
 gtest_discover_tests(pb_imaging_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkIntArray.h>
@@ -17,6 +18,30 @@
 #include "pb/core/error.hpp"
 
 namespace pb {
+namespace {
+
+void add_field_strings(vtkPolyData* poly, const std::vector<std::pair<std::string, std::vector<std::string>>>& fields) {
+  for (const auto& [name, values] : fields) {
+    vtkNew<vtkStringArray> a;
+    a->SetName(name.c_str());
+    a->SetNumberOfValues(static_cast<vtkIdType>(values.size()));
+    for (std::size_t i = 0; i < values.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), values[i]);
+    poly->GetFieldData()->AddArray(a);
+  }
+}
+
+void write_poly_data(const std::filesystem::path& path, vtkPolyData* poly) {
+  write_file_atomic_via(path, [&](const std::filesystem::path& tmp) {
+    vtkNew<vtkXMLPolyDataWriter> writer;
+    writer->SetFileName(tmp.c_str());
+    writer->SetInputData(poly);
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOff();
+    if (writer->Write() != 1) throw Error(fmt::format("cannot write '{}'", path.string()));
+  });
+}
+
+}  // namespace
 
 void write_point_cloud_vtp(const std::filesystem::path& path, const PointCloud& cloud) {
   const auto n = static_cast<vtkIdType>(cloud.points.size());
@@ -54,21 +79,33 @@ void write_point_cloud_vtp(const std::filesystem::path& path, const PointCloud& 
     poly->GetPointData()->AddArray(a);
   }
   if (!cloud.active_scalars.empty()) poly->GetPointData()->SetActiveScalars(cloud.active_scalars.c_str());
-  for (const auto& [name, values] : cloud.field_strings) {
-    vtkNew<vtkStringArray> a;
-    a->SetName(name.c_str());
-    a->SetNumberOfValues(static_cast<vtkIdType>(values.size()));
-    for (std::size_t i = 0; i < values.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), values[i]);
-    poly->GetFieldData()->AddArray(a);
+  add_field_strings(poly, cloud.field_strings);
+  write_poly_data(path, poly);
+}
+
+void write_surface_vtp(const std::filesystem::path& path, const Surface& surface) {
+  const auto& m = surface.mesh;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(m.vertices.size()));
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) points->SetPoint(static_cast<vtkIdType>(i), m.vertices[i].data());
+  vtkNew<vtkCellArray> triangles;
+  for (const auto& f : m.faces) {
+    const vtkIdType ids[3] = {f[0], f[1], f[2]};
+    triangles->InsertNextCell(3, ids);
   }
-  write_file_atomic_via(path, [&](const std::filesystem::path& tmp) {
-    vtkNew<vtkXMLPolyDataWriter> writer;
-    writer->SetFileName(tmp.c_str());
-    writer->SetInputData(poly);
-    writer->SetDataModeToAppended();
-    writer->EncodeAppendedDataOff();
-    if (writer->Write() != 1) throw Error(fmt::format("cannot write '{}'", path.string()));
-  });
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetPolys(triangles);
+  for (const auto& [name, values] : surface.cell_integers) {
+    vtkNew<vtkIntArray> a;
+    a->SetName(name.c_str());
+    a->SetNumberOfTuples(static_cast<vtkIdType>(m.faces.size()));
+    for (std::size_t i = 0; i < m.faces.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), values.at(i));
+    poly->GetCellData()->AddArray(a);
+  }
+  add_field_strings(poly, surface.field_strings);
+  write_poly_data(path, poly);
 }
 
 }  // namespace pb

@@ -7,53 +7,16 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <regex>
 
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
+#include "pb/dem/snapshots.hpp"
 
 namespace pb::dem {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string snapshot_name(const char* stem, long index, const char* ext) {
-  return fmt::format("{}_{:06d}.{}", stem, index, ext);
-}
-
-/// Existing snapshot indices (after a resume), so the PVD lists every frame.
-std::vector<long> existing_snapshots(const std::filesystem::path& dir) {
-  std::vector<long> out;
-  static const std::regex re(R"(spheres_(\d{6})\.vtp)");
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    std::smatch m;
-    const std::string name = entry.path().filename().string();
-    if (std::regex_match(name, m, re)) out.push_back(std::stol(m[1]));
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-struct Writer {
-  const Simulation& sim;
-  const std::filesystem::path dir;
-  std::vector<std::pair<double, std::string>> pvd;
-
-  void snapshot(long index) {
-    const auto& o = sim.scenario().output;
-    if (o.csv) {
-      write_particles_csv(dir / snapshot_name("particles", index, "csv"), sim);
-      write_spheres_csv(dir / snapshot_name("spheres", index, "csv"), sim);
-    }
-    if (o.vtk) {
-      const auto name = snapshot_name("spheres", index, "vtp");
-      write_spheres_vtp(dir / name, sim);
-      pvd.emplace_back(sim.time(), name);
-      write_pvd(dir / "spheres.pvd", pvd);
-    }
-  }
-};
 
 void write_summary(const std::filesystem::path& dir, const Simulation& sim) {
   const auto& st = sim.stats();
@@ -97,33 +60,19 @@ void warn_short_factories(const Simulation& sim) {
 RunStats execute(Simulation& sim, const RunOptions& opt) {
   const auto& sc = sim.scenario();
   const auto& dir = opt.out_dir;
-  Writer w{sim, dir, {}};
-  const double every = sc.output.every;
-  // The first grid point k·every not yet reached by the step test below (t >= k·every − dt/2):
-  // a checkpoint written at a snapshot's step comes after that snapshot.
-  auto next_on_grid = [&](double grid) {
-    long k = static_cast<long>(std::floor(sim.time() / grid)) - 1;
-    while (sim.time() >= k * grid - 0.5 * sim.dt()) ++k;
-    return std::max(k, 1L);
-  };
-  long next_snapshot = every > 0 ? next_on_grid(every) : -1;
-  // Frames a killed run wrote after its checkpoint are written again (the same state): list
-  // each once.
-  for (long k : existing_snapshots(dir))
-    if (every <= 0 || k < next_snapshot) w.pvd.emplace_back(every > 0 ? k * every : sc.duration, snapshot_name("spheres", k, "vtp"));
-  if (!opt.resume && every > 0) {
-    w.snapshot(0);
-    next_snapshot = 1;
-  }
+  SnapshotSeries snapshots(sim, dir, sc.output.every, opt.resume);
+  snapshots.start();
+  if (!opt.resume) snapshots.write_walls();
+  // A checkpoint written at a snapshot's step comes after that snapshot.
   const double ck_every = sc.output.checkpoint_every;
-  long next_ck = ck_every > 0 ? next_on_grid(ck_every) : -1;
+  long next_ck = ck_every > 0 ? next_grid_index(sim.time(), sim.dt(), ck_every) : -1;
   const auto start = Clock::now();
   auto last_progress = start;
   const long steps0 = sim.stats().steps;
   const double t0 = sim.time();
   sim.run_until(sc.duration, [&] {
     const double t = sim.time();
-    if (next_snapshot > 0 && t >= next_snapshot * every - 0.5 * sim.dt()) w.snapshot(next_snapshot++);
+    snapshots.after_step();
     if (next_ck > 0 && t >= next_ck * ck_every - 0.5 * sim.dt()) {
       sim.save_checkpoint(dir / "checkpoint.bin");
       ++next_ck;
@@ -147,6 +96,7 @@ RunStats execute(Simulation& sim, const RunOptions& opt) {
   }
   if (sc.output.vtk) write_spheres_vtp(dir / "spheres_final.vtp", sim);
   sim.save_checkpoint(dir / "checkpoint.bin");
+  snapshots.write_walls();
   write_summary(dir, sim);
   return sim.stats();
 }

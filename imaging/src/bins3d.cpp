@@ -8,6 +8,8 @@
 
 #include "pb/core/error.hpp"
 #include "pb/imaging/mixing_indices.hpp"
+#include "pb/core/atomic_file.hpp"
+#include "pb/core/plot.hpp"
 #include "report_json.hpp"
 
 namespace pb::imaging {
@@ -165,7 +167,42 @@ nlohmann::json analyse_bins3d(const ParticleSet& set, const Bins3dOptions& o) {
           {"seed", o.seed},
           {"materials", materials},
           {"layers", layers},
-          {"bin_counts", bins}};
+          {"bin_counts", bins},
+          {"units", {{"lengths", "m"}, {"mass", "kg"}, {"fractions", "1"}}}};
+}
+
+void write_bins3d(const std::filesystem::path& json_path, const nlohmann::json& report) {
+  write_file_atomic(json_path, report.dump(2) + "\n");
+  plot::Figure f;
+  f.title = "CoV per depth layer and material, by number";
+  f.x_label = "depth layer (0: the front, at y_min)";
+  f.y_label = "CoV [-]";
+  const auto& layers = report.at("layers");
+  const auto& materials = report.at("materials");
+  const double n = std::max<std::size_t>(1, materials.size()), w = 0.8 / n;
+  int k = 0;
+  for (const auto& [name, unused] : materials.items()) {
+    plot::Series bars, random;
+    bars.style = plot::Series::Style::bars;
+    bars.bar_width = 0.9 * w;
+    bars.colour = 2 + k % 7;
+    random.colour = 1;
+    bars.label = name;
+    if (k == 0) random.label = "CoV_r, random mixture of the same counts";
+    for (const auto& layer : layers) {
+      const auto& lm = layer.at("materials");
+      if (!lm.contains(name) || !lm[name]["number"]["cov"].is_number()) continue;
+      const double x = layer["layer"].get<double>() - 0.4 + (k + 0.5) * w;
+      bars.x.push_back(x), bars.y.push_back(lm[name]["number"]["cov"].get<double>());
+      if (lm[name]["number"]["cov_r"].is_number()) random.x.push_back(x), random.y.push_back(lm[name]["number"]["cov_r"].get<double>());
+    }
+    f.series.push_back(bars);
+    f.series.push_back(random);
+    ++k;
+  }
+  auto png = json_path;
+  png.replace_extension(".png");
+  plot::write_png(png, f);
 }
 
 }  // namespace pb::imaging

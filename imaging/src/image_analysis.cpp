@@ -11,6 +11,7 @@
 
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
+#include "pb/core/plot.hpp"
 #include "pb/imaging/mixing_indices.hpp"
 #include "report_json.hpp"
 
@@ -45,17 +46,6 @@ VisibleParticles visible_particles(const SphereTable& table, const ViewMapping& 
 }
 
 }  // namespace
-
-Rgb heat_colour(double t) {
-  if (!std::isfinite(t)) return {110, 110, 110};
-  static const double stops[][3] = {{68, 1, 84},     {59, 82, 139},  {33, 145, 140},
-                                    {94, 201, 98},   {253, 231, 37}};
-  t = std::clamp(t, 0.0, 1.0) * 4;
-  const int i = std::min(3, static_cast<int>(t));
-  const double f = t - i;
-  auto mix = [&](int c) { return static_cast<std::uint8_t>(std::lround(stops[i][c] * (1 - f) + stops[i + 1][c] * f)); };
-  return {mix(0), mix(1), mix(2)};
-}
 
 ImageAnalysis analyse_image(const Image& image, const ImageAnalysisOptions& o) {
   require(o.draws >= 1, "--draws: must be at least 1");
@@ -169,6 +159,32 @@ ImageAnalysis analyse_image(const Image& image, const ImageAnalysisOptions& o) {
   return a;
 }
 
+namespace {
+
+/// Per-bin concentration of material `m` over the image, in mm above the lowest bin's bottom
+/// edge (pixels when the scale is unknown), with its colour bar; unused bins grey.
+plot::Map concentration_map(const PixelBinGrid& g, std::size_t m, const std::string& name, const BinOptions& bins) {
+  double X0 = std::numeric_limits<double>::infinity(), Y0 = X0, X1 = -X0, Y1 = -X0;
+  for (const auto& b : g.bins) X0 = std::min(X0, b.x0), X1 = std::max(X1, b.x1), Y0 = std::min(Y0, b.y0), Y1 = std::max(Y1, b.y1);
+  const double per = bins.px_per_mm > 0 ? 1.0 / bins.px_per_mm : 1.0;
+  const char* unit = bins.px_per_mm > 0 ? "mm" : "px";
+  plot::Map map;
+  map.title = fmt::format("{}: concentration per bin ({}; grey: bin not used)", name, g.layout);
+  map.x_label = fmt::format("x [{}]", unit);
+  map.y_label = fmt::format("height above the lowest bin [{}]", unit);
+  map.value_label = fmt::format("{} concentration (pixel fraction)", name);
+  map.x0 = 0, map.x1 = (X1 - X0) * per, map.y0 = 0, map.y1 = (Y1 - Y0) * per;
+  map.z.assign(g.cols, std::vector<double>(g.rows, std::numeric_limits<double>::quiet_NaN()));
+  for (const auto& b : g.bins)
+    if (b.used && b.classified > 0) map.z[b.col][g.rows - 1 - b.row] = double(b.counts[m]) / b.classified;
+  const double aspect = map.y1 > 0 ? map.x1 / map.y1 : 1.0;
+  map.width = 900;
+  map.height = static_cast<int>(std::clamp(900 / std::max(aspect, 1e-3) * 0.75 + 150, 300.0, 900.0));
+  return map;
+}
+
+}  // namespace
+
 void write_image_analysis(const std::filesystem::path& json_path, const ImageAnalysis& a,
                           const ImageAnalysisOptions& o) {
   const auto& mats = o.classify.materials;
@@ -194,18 +210,8 @@ void write_image_analysis(const std::filesystem::path& json_path, const ImageAna
   }
   write_file_atomic(dir / (stem + "_bins.csv"), csv.str());
 
-  // Heat maps: one block per bin, colour = concentration on [0, 1], grey = unused.
-  const int cell = std::clamp(512 / std::max(a.grid.rows, a.grid.cols), 4, 64);
-  for (std::size_t i = 0; i < mats.size(); ++i) {
-    Image map(a.grid.cols * cell, a.grid.rows * cell);
-    for (const auto& b : a.grid.bins) {
-      const Rgb c = heat_colour(b.used ? double(b.counts[i]) / b.classified : kNaN);
-      for (int y = 0; y < cell; ++y)
-        for (int x = 0; x < cell; ++x)
-          map.set(b.col * cell + x, b.row * cell + y, (x == 0 || y == 0) ? Rgb{30, 30, 30} : c);
-    }
-    write_png(dir / fmt::format("{}_map_{}.png", stem, mats[i].name), map);
-  }
+  for (std::size_t i = 0; i < mats.size(); ++i)
+    plot::write_png(dir / fmt::format("{}_map_{}.png", stem, mats[i].name), concentration_map(a.grid, i, mats[i].name, o.bins));
 }
 
 }  // namespace pb::imaging

@@ -7,6 +7,8 @@
 #include <cmath>
 
 #include "lab_common.hpp"
+#include "lab_plots.hpp"
+#include "pb/core/atomic_file.hpp"
 #include "pb/core/log.hpp"
 #include "pb/dem/scenario_reader.hpp"
 #include "pb/lab/line_fit.hpp"
@@ -58,14 +60,19 @@ Scenario fill_scenario(Scenario sc, const DischargeSetup& d) {
   return sc;
 }
 
-/// Steady mass flow: least-squares slope of m(t) between 20 % and 80 % of the discharged mass.
-double steady_rate(const DischargeResult& r) {
+/// Steady mass flow: least-squares line of m(t) between 20 % and 80 % of the discharged mass.
+void fit_steady_rate(DischargeResult& r) {
   LineFit fit;
   for (std::size_t k = 0; k < r.curve_time.size(); ++k) {
     const double m = r.curve_mass[k];
-    if (m >= 0.2 * r.discharged_mass && m <= 0.8 * r.discharged_mass) fit.add(r.curve_time[k], m);
+    if (m < 0.2 * r.discharged_mass || m > 0.8 * r.discharged_mass) continue;
+    if (fit.n == 0) r.rate_window[0] = r.curve_time[k];
+    r.rate_window[1] = r.curve_time[k];
+    fit.add(r.curve_time[k], m);
   }
-  return fit.n >= 3 ? fit.slope() : 0.0;
+  if (fit.n < 3) return;
+  r.mass_flow_rate = fit.slope();
+  r.rate_intercept = fit.intercept();
 }
 
 }  // namespace
@@ -78,7 +85,8 @@ DischargeResult run_discharge(const Scenario& scenario, const DischargeSetup& d,
   SettleTracker settle{d.settle};
   Simulation fill(std::move(phase1));
   r.fill_settled = run_checked(fill, d.check_every, d.fill_time, rc, "discharge (fill)",
-                               [&] { return settle.update(fill.time(), rms_speed(fill), fill.factories_done()); });
+                               [&] { return settle.update(fill.time(), rms_speed(fill), fill.factories_done()); }, {},
+                               "series_fill");
   if (!r.fill_settled) log::warn("discharge: the fill had not settled after fill_time {} s; opening anyway", d.fill_time);
   for (double m : fill.bodies().mass) r.fill_mass += m;
 
@@ -105,11 +113,17 @@ DischargeResult run_discharge(const Scenario& scenario, const DischargeSetup& d,
     if (r.curve_mass[k] > 0) r.first_out = r.curve_time[k];
   r.emptied = emptied && !r.jammed;
   r.discharge_time = r.first_out >= 0 ? r.last_out - r.first_out : 0.0;
-  r.mass_flow_rate = steady_rate(r);
+  fit_steady_rate(r);
   r.mean_mass_flow_rate = r.last_out > r.first_out && r.first_out >= 0 ? r.discharged_mass / r.discharge_time : 0.0;
   r.funnel = d.funnel;
   r.run = run_summary(sim);
-  if (rc.out_dir) write_final_state(*rc.out_dir, sim);
+  if (rc.out_dir) {
+    write_final_state(*rc.out_dir, sim);
+    std::string csv = "time [s],discharged_mass [kg]\n";
+    for (std::size_t k = 0; k < r.curve_time.size(); ++k) csv += fmt::format("{:.6g},{:.6g}\n", r.curve_time[k], r.curve_mass[k]);
+    write_file_atomic(*rc.out_dir / "discharge_curve.csv", csv);
+    plot_discharge(*rc.out_dir, r);
+  }
   log::info("discharge: {:.2f} g in {:.3f} s, steady rate {:.2f} g/s{}", r.discharged_mass * 1e3, r.discharge_time,
             r.mass_flow_rate * 1e3, r.jammed ? " (JAMMED)" : "");
   return r;
@@ -128,6 +142,7 @@ nlohmann::json to_json(const DischargeResult& r) {
           {"discharge_time", r.discharge_time},
           {"mass_flow_rate", r.mass_flow_rate},
           {"mean_mass_flow_rate", r.mean_mass_flow_rate},
+          {"mass_flow_fit", {{"intercept", r.rate_intercept}, {"t_start", r.rate_window[0]}, {"t_end", r.rate_window[1]}}},
           {"funnel", funnel_json(r.funnel)},
           {"run", to_json(r.run)},
           {"units", {{"lengths", "m"}, {"mass", "kg"}, {"mass_flow_rate", "kg/s"}, {"time", "s"}}}};

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "lab_common.hpp"
+#include "lab_plots.hpp"
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/log.hpp"
 #include "pb/core/mesh_file.hpp"
@@ -121,6 +122,7 @@ void write_heap_files(const std::filesystem::path& dir, const Simulation& sim, c
   write_file_atomic(dir / "profile.csv", prof);
   if (h.funnel_on) write_stl_binary(dir / "funnel.stl", funnel_mesh(h.funnel), 1.0);
   write_stl_binary(dir / "box.stl", open_box_mesh(h.box), 1.0);
+  plot_heap(dir, r);
 }
 
 }  // namespace

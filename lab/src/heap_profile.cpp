@@ -55,9 +55,12 @@ SlopeMeasurement measure_side(const HeapProfile& p, int peak, int step) {
   if (fit.n >= 3) {
     m.fit_angle_deg = degrees(std::atan(std::abs(fit.slope())));
     m.r2 = fit.r2();
+    m.fit_b = fit.slope();
+    m.fit_a = fit.intercept();
   } else {
     m.fit_angle_deg = m.angle_deg;
     m.r2 = kNaN;
+    m.fit_a = m.fit_b = kNaN;
   }
   m.valid = true;
   return m;

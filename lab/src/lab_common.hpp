@@ -85,9 +85,11 @@ nlohmann::json resume_lab_run(Simulation& sim, const RunControl& rc, const std::
 
 /// Steps the simulation, calling `check` every `check_dt` of simulated time (on a fixed time
 /// grid), until `check` returns true or `max_time` is reached; saves checkpoints, reports
-/// progress, honours cancellation. Returns true if `check` stopped it.
+/// progress, honours cancellation. Returns true if `check` stopped it. With an output folder
+/// and the scenario's `output.every`, a ParaView series goes to <out>/`series` (dem::SnapshotSeries).
 bool run_checked(Simulation& sim, double check_dt, double max_time, const RunControl& rc, const std::string& label,
-                 const std::function<bool()>& check, const Checkpointing& checkpoints = {});
+                 const std::function<bool()>& check, const Checkpointing& checkpoints = {},
+                 const std::string& series = "series");
 
 // ---- measurements --------------------------------------------------------------------
 struct ElementData {

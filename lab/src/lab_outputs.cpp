@@ -5,6 +5,7 @@
 
 #include "lab_common.hpp"
 #include "pb/dem/run.hpp"
+#include "pb/dem/wall_geometry.hpp"
 
 namespace pb::lab {
 
@@ -12,6 +13,7 @@ void write_final_state(const std::filesystem::path& dir, const Simulation& sim, 
   dem::write_particles_csv(dir / ("particles_" + stem + ".csv"), sim);
   dem::write_spheres_csv(dir / ("spheres_" + stem + ".csv"), sim);
   dem::write_spheres_vtp(dir / ("spheres_" + stem + ".vtp"), sim);
+  if (!sim.scenario().walls.empty()) dem::write_walls_vtp(dir / ("walls_" + stem + ".vtp"), sim);
 }
 
 RunSummary run_summary(const Simulation& sim) {

@@ -5,6 +5,7 @@
 
 #include <map>
 
+#include "lab_plots.hpp"
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
@@ -118,7 +119,10 @@ nlohmann::json run_lab_replicates(const LabConfig& config, const ParameterSet& p
   summary["config"] = config.file.string();
   summary["parameters"] = params.to_json();
   summary["runs"] = runs;
-  if (rc.out_dir) write_file_atomic(*rc.out_dir / (config.kind + "_replicates.json"), summary.dump(2) + "\n");
+  if (rc.out_dir) {
+    write_file_atomic(*rc.out_dir / (config.kind + "_replicates.json"), summary.dump(2) + "\n");
+    plot_replicates(*rc.out_dir, config.kind, summary);
+  }
   return summary;
 }
 
@@ -130,7 +134,9 @@ nlohmann::json run_lab_sweep(const LabConfig& config, const std::vector<Sweep>& 
   nlohmann::json rows = nlohmann::json::array();
   std::string csv;
   for (const auto& sw : sweeps) csv += sw.path + ",";
-  csv += "angle_of_repose_deg,bulk_density,bulk_density_core,restitution,discharge_time,mass_flow_rate\n";
+  for (const auto& h : headline_quantities()) csv += fmt::format("{} [{}],", h.key, h.unit);
+  for (const auto& h : headline_quantities()) csv += fmt::format("{}_std [{}],", h.key, h.unit);
+  csv.back() = '\n';
   for (std::size_t k = 0; k < grid.size(); ++k) {
     log::info("{}: sweep point {}/{}: {}", config.kind, k + 1, grid.size(), grid[k].to_json().dump());
     const RunControl rk = in_folder(rc, fmt::format("sweep_{}", k));
@@ -139,9 +145,12 @@ nlohmann::json run_lab_sweep(const LabConfig& config, const std::vector<Sweep>& 
     const nlohmann::json params = grid[k].to_json();
     for (const auto& sw : sweeps) csv += params[sw.path].dump() + ",";
     std::string cells;
-    for (const char* q : {"angle_of_repose_deg", "bulk_density", "bulk_density_core", "restitution", "discharge_time",
-                          "mass_flow_rate"})
-      cells += (cells.empty() ? "" : ",") + (values.contains(q) && values[q].is_number() ? fmt::format("{:.6g}", values[q].get<double>()) : "");
+    const nlohmann::json* spread = r.contains("std") ? &r["std"] : nullptr;
+    for (const nlohmann::json* table : {&values, spread})
+      for (const auto& h : headline_quantities()) {
+        const bool has = table && table->contains(h.key) && (*table)[h.key].is_number();
+        cells += (cells.empty() ? "" : ",") + (has ? fmt::format("{:.6g}", (*table)[h.key].get<double>()) : std::string());
+      }
     csv += cells + "\n";
     rows.push_back({{"parameters", params}, {"result", r}, {"out", rk.out_dir ? rk.out_dir->string() : ""}});
   }
@@ -151,6 +160,7 @@ nlohmann::json run_lab_sweep(const LabConfig& config, const std::vector<Sweep>& 
   if (rc.out_dir) {
     write_file_atomic(*rc.out_dir / (config.kind + "_sweep.json"), j.dump(2) + "\n");
     write_file_atomic(*rc.out_dir / (config.kind + "_sweep.csv"), csv);
+    plot_sweep(*rc.out_dir, config.kind, j);
   }
   return j;
 }

@@ -6,11 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "lab_common.hpp"
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/json_file.hpp"
 #include "pb/core/log.hpp"
+#include "pb/dem/snapshots.hpp"
 
 namespace pb::lab {
 
@@ -85,7 +87,7 @@ std::function<void(const Progress&)> progress_printer() {
 }
 
 bool run_checked(Simulation& sim, double check_dt, double max_time, const RunControl& rc, const std::string& label,
-                 const std::function<bool()>& check, const Checkpointing& ck) {
+                 const std::function<bool()>& check, const Checkpointing& ck, const std::string& series) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   auto last = start;
@@ -94,8 +96,16 @@ bool run_checked(Simulation& sim, double check_dt, double max_time, const RunCon
   auto next_on_grid = [&](double every) { return (std::floor(sim.time() / every + 0.5) + 1) * every; };
   double next_check = next_on_grid(check_dt);
   double next_ck = ck.every > 0 ? next_on_grid(ck.every) : std::numeric_limits<double>::infinity();
+  std::optional<dem::SnapshotSeries> snapshots;
+  if (rc.out_dir && sim.scenario().output.every > 0) {
+    std::filesystem::create_directories(*rc.out_dir / series);
+    snapshots.emplace(sim, *rc.out_dir / series, sim.scenario().output.every, rc.resume);
+    snapshots->start();
+    snapshots->write_walls();
+  }
   while (sim.time() < max_time - 0.5 * sim.dt()) {
     sim.step();
+    if (snapshots) snapshots->after_step();
     if (sim.time() < next_check - 0.5 * sim.dt()) continue;
     next_check = next_on_grid(check_dt);
     if (rc.cancel && rc.cancel->load(std::memory_order_relaxed)) throw Cancelled();

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -22,6 +23,10 @@ struct Bins3dOptions {
 
 /// Report with the JSON conventions of `image analyse`.
 nlohmann::json analyse_bins3d(const ParticleSet& particles, const Bins3dOptions& options);
+
+/// Writes `report` (analyse_bins3d's) to `json_path` and, beside it, <stem>.png: CoV and
+/// CoV_r per depth layer and material (number basis), as bars. Both atomically.
+void write_bins3d(const std::filesystem::path& json_path, const nlohmann::json& report);
 
 /// "10x4x10" → {10, 4, 10}; throws naming the option.
 std::array<int, 3> parse_bins3(const std::string& text, const std::string& what);

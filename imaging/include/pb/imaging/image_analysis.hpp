@@ -34,11 +34,9 @@ struct ImageAnalysis {
 ImageAnalysis analyse_image(const Image& image, const ImageAnalysisOptions& options);
 
 /// Writes the report to `json_path` and, beside it, <stem>_bins.csv, <stem>_indexed.png and
-/// <stem>_map_<MATERIAL>.png (per-bin concentration heat maps). All atomically.
+/// <stem>_map_<MATERIAL>.png (per-bin concentration maps with a colour bar, in mm). All atomically.
 void write_image_analysis(const std::filesystem::path& json_path, const ImageAnalysis& analysis,
                           const ImageAnalysisOptions& options);
 
-/// Viridis-like colour for t ∈ [0, 1] (NaN → grey).
-Rgb heat_colour(double t);
 
 }  // namespace pb::imaging

@@ -1,6 +1,8 @@
 #pragma once
 /// discharge — fill the funnel behind a gate, let it settle, slide the gate away and time
 /// the emptying: discharge time and mass flow rate.
+#include <array>
+
 #include "pb/core/config_node.hpp"
 #include "pb/lab/lab_geometry.hpp"
 #include "pb/lab/lab_types.hpp"
@@ -24,6 +26,8 @@ struct DischargeResult {
   bool fill_settled = false, emptied = false, jammed = false;
   double first_out = -1, last_out = 0, discharge_time = 0;
   double mass_flow_rate = 0;       ///< steady: line fit of m(t) between 20 % and 80 % [kg/s]
+  double rate_intercept = 0;       ///< of that line, m = a + rate t [kg]
+  std::array<double, 2> rate_window{0, 0};  ///< its first and last time [s]
   double mean_mass_flow_rate = 0;  ///< discharged mass over the discharge time [kg/s]
   std::vector<double> curve_time, curve_mass;  ///< discharged mass vs time
   FunnelSpec funnel;

@@ -30,6 +30,7 @@ struct SlopeMeasurement {
   double angle_deg = 0;      ///< study method: atan(0.8 Δz / |x90 − x10|)
   double fit_angle_deg = 0;  ///< least-squares line over the 10–90 % window
   double r2 = 0;             ///< of the line fit
+  double fit_a = 0, fit_b = 0;  ///< the fitted line z = a + b x [m] (NaN below 3 points)
   double x10 = 0, x90 = 0;   ///< window ends [m]
   double z_low = 0, z_top = 0;
   int points = 0;

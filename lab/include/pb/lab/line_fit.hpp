@@ -8,6 +8,8 @@ struct LineFit {
   void add(double x, double z) { sx += x, sz += z, sxx += x * x, sxz += x * z, szz += z * z, ++n; }
   /// Slope b (NaN below two distinct x).
   double slope() const;
+  /// Intercept a (NaN where the slope is).
+  double intercept() const;
   /// Coefficient of determination R² (1 for a horizontal line through every point).
   double r2() const;
 };
