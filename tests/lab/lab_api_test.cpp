@@ -93,7 +93,7 @@ TEST(LabApi, HeapThroughTheCliGivesTheSameNumbers) {
   ASSERT_EQ(test::run_cli("heap " + (dir / "heap.yaml").string() + " --threads 1 --no-progress -o " + (dir / "out").string(), &err), 0)
       << err;
   for (const char* f : {"heap.png", "outlet.png", "walls_final.vtp", "series/spheres.pvd", "series/walls.vtp",
-                        "series/spheres_000004.vtp"})
+                        "series/spheres_000002.vtp"})
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / f)) << f;
   const auto cli = nlohmann::json::parse(test::read_text(dir / "out" / "heap.json"));
   const LabConfig c = load_lab_config(dir / "heap.yaml", "heap");
