@@ -88,12 +88,12 @@ TEST(LabApi, HeapWithoutOutputFolderWritesNoFile) {
 TEST(LabApi, HeapThroughTheCliGivesTheSameNumbers) {
   test::TempDir dir;
   // With a ParaView series on the CLI's side: writing it must not change a number.
-  test::write_text(dir / "heap.yaml", kBeads + kTinyHeap + "output: {every: 0.25}\n");
+  test::write_text(dir / "heap.yaml", kBeads + kTinyHeap + "output: {every: 0.1}\n");
   std::string err;
   ASSERT_EQ(test::run_cli("heap " + (dir / "heap.yaml").string() + " --threads 1 --no-progress -o " + (dir / "out").string(), &err), 0)
       << err;
   for (const char* f : {"heap.png", "outlet.png", "walls_final.vtp", "series/spheres.pvd", "series/walls.vtp",
-                        "series/spheres_000002.vtp"})
+                        "series/spheres_000003.vtp"})
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / f)) << f;
   const auto cli = nlohmann::json::parse(test::read_text(dir / "out" / "heap.json"));
   const LabConfig c = load_lab_config(dir / "heap.yaml", "heap");
