@@ -226,7 +226,10 @@ int bench_pour(const PourArgs& a) {
                     {"bytes_per_sphere", bytes}, {"neighbour_pairs", sim.neighbour_pairs()},
                     {"fraction_of_steps_on_fewer_threads", fewer}});
   }
-  if (!a.json.empty()) write_file_atomic(a.json, rows.dump(2) + "\n");
+  if (!a.json.empty())
+    write_file_atomic(a.json, nlohmann::json{{"units", {{"sphere_steps_per_s", "1/s"}, {"slowest_block_sphere_steps_per_s", "1/s"},
+                                                        {"bytes_per_sphere", "B"}}},
+                                             {"rows", rows}}.dump(2) + "\n");
   return 0;
 }
 
@@ -252,7 +255,8 @@ int bench_shape(int triangles, const std::vector<int>& ns, const std::string& js
                       {"clump_seconds", c.seconds}, {"total_seconds", total}});
     }
   }
-  if (!json_out.empty()) write_file_atomic(json_out, rows.dump(2) + "\n");
+  if (!json_out.empty())
+    write_file_atomic(json_out, nlohmann::json{{"units", {{"seconds", "s"}, {"iou", "1"}}}, {"rows", rows}}.dump(2) + "\n");
   return 0;
 }
 
@@ -303,7 +307,8 @@ int bench_render(long spheres, int width, int height, int analyse_side, const st
              analyse_side, sec, res.report["bins_used"].get<long>());
   rows.push_back({{"case", "image analyse"}, {"width", analyse_side}, {"height", analyse_side}, {"seconds", sec},
                   {"bins_used", res.report["bins_used"]}});
-  if (!json_out.empty()) write_file_atomic(json_out, rows.dump(2) + "\n");
+  if (!json_out.empty())
+    write_file_atomic(json_out, nlohmann::json{{"units", {{"seconds", "s"}, {"width", "px"}, {"height", "px"}}}, {"rows", rows}}.dump(2) + "\n");
   return 0;
 }
 
@@ -323,7 +328,7 @@ int bench_heap(const std::string& config, const std::string& out, const std::str
              r["angle_of_repose_deg"].get<double>(), r["angle_of_repose_fit_deg"].get<double>(),
              r["bulk_density"].get<double>());
   if (!json_out.empty()) {
-    nlohmann::json j = {{"config", config}, {"wall_seconds", sec}, {"result", r}};
+    nlohmann::json j = {{"config", config}, {"wall_seconds", sec}, {"result", r}, {"units", {{"wall_seconds", "s"}}}};
     write_file_atomic(json_out, j.dump(2) + "\n");
   }
   return 0;

@@ -77,6 +77,7 @@ void add_render_command(CLI::App& app, Action& action) {
       nlohmann::json colours = nlohmann::json::object();
       for (const auto& c : r.colours) colours[c.name] = to_hex(c.colour);
       info["colours"] = colours;
+      info["units"] = {{"lengths", "m"}, {"gl_seconds", "s"}, {"px_per_m", "1/m"}};
       write_file_atomic(render_info_path(a->out), info.dump(2) + "\n");
       const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       log::info("render: {} spheres → {} ({}×{} px, {:.3g} px/mm) in {:.2f} s (GL {:.2f} s)", r.spheres_drawn, a->out,

@@ -22,6 +22,6 @@ for r in $(seq "$ROUNDS"); do
   (cd "$OUT" && "$LIGGGHTS" -in "$OLDPWD/data/bench/liggghts_pour_10k.in" -log "liggghts_$r.log" > /dev/null)
   lg=$(best_loop_rate "$OUT/liggghts_$r.log")
   "$B" bench pour --threads 1,2 --repeat 5 --steps 1000 --bed "$OUT/bed10k.ckpt" --json "$OUT/powderbench_$r.json" > "$OUT/powderbench_$r.txt"
-  read -r p1 p2 < <(python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(*('%.4g' % x['sphere_steps_per_s'] for x in r))" "$OUT/powderbench_$r.json")
+  read -r p1 p2 < <(python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(*('%.4g' % x['sphere_steps_per_s'] for x in r['rows']))" "$OUT/powderbench_$r.json")
   printf "%5d  %16s  %21s  %22s  %14.2f\n" "$r" "$lg" "$p1" "$p2" "$(python3 -c "print($p1 / $lg)")"
 done

@@ -18,6 +18,7 @@
 #include "pb/core/log.hpp"
 #include "pb/core/plot.hpp"
 #include "pb/core/statistics.hpp"
+#include "pb/lab/parameter_set.hpp"
 
 namespace pb::calibrate {
 namespace {
@@ -510,7 +511,8 @@ nlohmann::json to_json(const CalibrationResult& r, const CalibrationConfig& c) {
   const Evaluation& b = r.history[r.best];
   nlohmann::json params = nlohmann::json::object();
   for (std::size_t k = 0; k < c.parameters.size(); ++k) {
-    nlohmann::json p = {{"value", b.x[k]}, {"bounds", {c.parameters[k].lower, c.parameters[k].upper}}};
+    nlohmann::json p = {{"value", b.x[k]}, {"bounds", {c.parameters[k].lower, c.parameters[k].upper}},
+                        {"unit", lab::parameter_unit(c.parameters[k].path)}};
     if (k < r.range.size()) p["uncertainty_range"] = {r.range[k].lower, r.range[k].upper};
     params[c.parameters[k].path] = p;
   }
@@ -541,6 +543,7 @@ nlohmann::json to_json(const CalibrationResult& r, const CalibrationConfig& c) {
   j["objective"] = b.objective;
   j["parameters"] = params;
   j["targets"] = targets;
+  j["units"] = {{"parameters", "each parameter's unit"}, {"targets", "each target's unit"}, {"objective", "1"}};
   return j;
 }
 

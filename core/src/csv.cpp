@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "pb/core/error.hpp"
+#include "pb/core/units.hpp"
 
 namespace pb {
 namespace {
@@ -50,15 +51,28 @@ CsvTable CsvTable::read(const std::filesystem::path& path) {
 }
 
 int CsvTable::find(const std::string& name) const {
-  for (std::size_t i = 0; i < header_.size(); ++i)
-    if (header_[i] == name) return static_cast<int>(i);
+  for (std::size_t i = 0; i < header_.size(); ++i) {
+    const std::string& h = header_[i];
+    if (h == name || (h.size() > name.size() + 2 && h.compare(0, name.size() + 2, name + " [") == 0 && h.back() == ']'))
+      return static_cast<int>(i);
+  }
   return -1;
 }
 
-int CsvTable::column(const std::string& name) const {
+int CsvTable::column(const std::string& name, const std::string& si_unit) const {
   const int c = find(name);
   if (c < 0) throw Error(fmt::format("{}: no column '{}' in the header", path_.string(), name));
-  return c;
+  const std::string& h = header_[c];
+  if (h == name || si_unit.empty()) return c;
+  const std::string unit = h.substr(name.size() + 2, h.size() - name.size() - 3);
+  if (unit == si_unit) return c;
+  if (si_unit == "m" && (unit == "mm" || unit == "um" || unit == "µm")) {
+    to_si_.resize(header_.size(), 1.0);
+    to_si_[c] = length_unit_to_metres(unit);
+    return c;
+  }
+  throw Error(fmt::format("{}: column '{}' is in {}; expected {} (header '{}' or '{} [{}]')", path_.string(), h, unit,
+                          si_unit, name, name, si_unit));
 }
 
 double CsvTable::number(std::size_t row, int col) const {
@@ -68,7 +82,7 @@ double CsvTable::number(std::size_t row, int col) const {
   if (ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v))
     throw Error(fmt::format("{}: row {}, column '{}': '{}' is not a finite number", path_.string(), row + 2,
                             header_[col], s));
-  return v;
+  return static_cast<std::size_t>(col) < to_si_.size() ? v * to_si_[col] : v;
 }
 
 }  // namespace pb

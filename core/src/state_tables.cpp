@@ -12,10 +12,13 @@ namespace pb::state {
 
 std::vector<ParticleRow> read_particles_table(const std::filesystem::path& path) {
   const CsvTable t = CsvTable::read(path);
-  const char* cols[] = {"id", "shape", "material", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"};
+  const std::pair<const char*, const char*> cols[] = {
+      {"id", ""},      {"shape", ""},    {"material", ""}, {"x", "m"},      {"y", "m"},      {"z", "m"},
+      {"qw", ""},      {"qx", ""},       {"qy", ""},       {"qz", ""},      {"vx", "m/s"},   {"vy", "m/s"},
+      {"vz", "m/s"},   {"wx", "rad/s"},  {"wy", "rad/s"},  {"wz", "rad/s"}};
   std::vector<int> c;
-  for (const char* name : cols) c.push_back(t.column(name));
-  const int cm = t.has_column("mass") ? t.column("mass") : -1;
+  for (const auto& [name, unit] : cols) c.push_back(t.column(name, unit));
+  const int cm = t.has_column("mass") ? t.column("mass", "kg") : -1;
   const int cs = t.has_column("scale") ? t.column("scale") : -1;
   std::vector<ParticleRow> out(t.rows());
   for (std::size_t r = 0; r < t.rows(); ++r) {
@@ -42,7 +45,7 @@ std::vector<ParticleRow> read_particles_table(const std::filesystem::path& path)
 
 std::vector<SphereRow> read_spheres_table(const std::filesystem::path& path) {
   const CsvTable t = CsvTable::read(path);
-  const int cx = t.column("x"), cy = t.column("y"), cz = t.column("z"), cr = t.column("r");
+  const int cx = t.column("x", "m"), cy = t.column("y", "m"), cz = t.column("z", "m"), cr = t.column("r", "m");
   const int cp = t.has_column("particle") ? t.column("particle") : -1;
   const int cm = t.has_column("material") ? t.column("material") : -1;
   std::vector<SphereRow> out(t.rows());

@@ -33,7 +33,9 @@ void write_summary(const std::filesystem::path& dir, const Simulation& sim) {
                       {"contacts", sim.contact_count()},
                       {"neighbour_builds", st.neighbour_builds},
                       {"threads", omp_get_max_threads()},
-                      {"kinetic_energy", sim.kinetic_energy()}};
+                      {"kinetic_energy", sim.kinetic_energy()},
+                      {"units", {{"time", "s"}, {"dt", "s"}, {"wall_seconds", "s"}, {"sphere_steps_per_s", "1/s"},
+                                 {"kinetic_energy", "J"}}}};
   write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
 }
 

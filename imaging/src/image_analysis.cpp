@@ -156,6 +156,8 @@ ImageAnalysis analyse_image(const Image& image, const ImageAnalysisOptions& o) {
   r["random_draws"] = o.draws;
   r["seed"] = o.seed;
   r["materials"] = materials;
+  r["units"] = {{"bin_coordinates", "px"}, {"px_per_mm", "1/mm"}, {"concentrations", "1 (pixel fractions)"},
+                {"fill", "1"}};
   return a;
 }
 

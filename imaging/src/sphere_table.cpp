@@ -79,8 +79,8 @@ ParticleSet read_particles(const std::filesystem::path& path,
                            const std::vector<std::pair<std::string, double>>& densities) {
   const CsvTable csv = CsvTable::read(path);
   if (!(csv.has_column("id") && csv.has_column("mass"))) return particles_from_spheres(read_sphere_table(path), densities);
-  const int ci = csv.column("id"), cm = csv.column("material"), cx = csv.column("x"), cy = csv.column("y"),
-            cz = csv.column("z"), cmass = csv.column("mass");
+  const int ci = csv.column("id"), cm = csv.column("material"), cx = csv.column("x", "m"), cy = csv.column("y", "m"),
+            cz = csv.column("z", "m"), cmass = csv.column("mass", "kg");
   ParticleSet set;
   set.mass_basis = "particle mass from the DEM";
   for (std::size_t i = 0; i < csv.rows(); ++i) {

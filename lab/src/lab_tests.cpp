@@ -119,6 +119,7 @@ nlohmann::json run_lab_replicates(const LabConfig& config, const ParameterSet& p
   summary["config"] = config.file.string();
   summary["parameters"] = params.to_json();
   summary["runs"] = runs;
+  if (runs.front().contains("units")) summary["units"] = runs.front()["units"];
   if (rc.out_dir) {
     write_file_atomic(*rc.out_dir / (config.kind + "_replicates.json"), summary.dump(2) + "\n");
     plot_replicates(*rc.out_dir, config.kind, summary);
@@ -157,6 +158,9 @@ nlohmann::json run_lab_sweep(const LabConfig& config, const std::vector<Sweep>& 
   nlohmann::json paths = nlohmann::json::array();
   for (const auto& sw : sweeps) paths.push_back(sw.path);
   nlohmann::json j = {{"test", config.kind}, {"config", config.file.string()}, {"sweep", paths}, {"runs", rows}};
+  const nlohmann::json& first = rows.front()["result"];
+  const nlohmann::json& first_run = first.contains("runs") ? first["runs"].front() : first;
+  if (first_run.contains("units")) j["units"] = first_run["units"];
   if (rc.out_dir) {
     write_file_atomic(*rc.out_dir / (config.kind + "_sweep.json"), j.dump(2) + "\n");
     write_file_atomic(*rc.out_dir / (config.kind + "_sweep.csv"), csv);

@@ -36,7 +36,8 @@ nlohmann::json measure_heap_file(const std::filesystem::path& path, double width
           {"column_width", column},           {"angle_of_repose_deg", a.angle_deg},
           {"angle_of_repose_fit_deg", a.fit_angle_deg}, {"left", slope_json(a.left)},
           {"right", slope_json(a.right)},      {"heap_height", a.height},
-          {"heap_peak_x", a.peak_x},          {"profile_area", a.area}};
+          {"heap_peak_x", a.peak_x},          {"profile_area", a.area},
+          {"units", {{"angles", "deg"}, {"lengths", "m"}, {"profile_area", "m^2"}}}};
 }
 
 nlohmann::json measure_pack_file(const std::filesystem::path& path, double radius, double x0, double y0, double margin) {
@@ -60,7 +61,8 @@ nlohmann::json measure_pack_file(const std::filesystem::path& path, double radiu
           {"fill_height", h},
           {"solid_fraction_core", p.solid_fraction},
           {"solid_fraction_total", total / (std::numbers::pi * radius * radius * h)},
-          {"core", {{"radius", core.radius}, {"z0", core.z0}, {"z1", core.z1}}}};
+          {"core", {{"radius", core.radius}, {"z0", core.z0}, {"z1", core.z1}}},
+          {"units", {{"lengths", "m"}, {"solid_fraction", "1"}}}};
 }
 
 }  // namespace pb::lab

@@ -188,4 +188,19 @@ std::vector<ParameterSet> sweep_grid(const std::vector<Sweep>& sweeps, const Par
   return grid;
 }
 
+std::string parameter_unit(const std::string& path) {
+  const std::string leaf = path.substr(path.find_last_of('.') + 1);
+  static const std::pair<const char*, const char*> units[] = {
+      {"friction", "1"}, {"restitution", "1"}, {"rolling_friction", "1"}, {"poisson", "1"}, {"scale", "1"},
+      {"seed", "1"}, {"surface_energy", "J/m^2"}, {"density", "kg/m^3"}, {"shear_modulus", "Pa"},
+      {"max_time", "s"}, {"fill_time", "s"}, {"duration", "s"}, {"check_every", "s"}, {"frequency", "Hz"},
+      {"mass_rate", "kg/s"}, {"total_mass", "kg"}, {"half_angle_deg", "deg"}};
+  for (const auto& [name, unit] : units)
+    if (leaf == name) return unit;
+  static const char* lengths[] = {"diameter", "width", "depth", "height", "length", "amplitude", "radius"};
+  for (const char* l : lengths)
+    if (leaf.find(l) != std::string::npos) return "m";
+  return "";
+}
+
 }  // namespace pb::lab

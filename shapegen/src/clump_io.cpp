@@ -42,7 +42,8 @@ json clump_to_json(const ClumpRecord& r) {
   json j;
   j["format"] = "powderbench.clump";
   j["version"] = 1;
-  j["units"] = "SI (m, m^3, unit-density inertia m^5)";
+  j["units"] = {{"lengths", "m"}, {"volume", "m^3"}, {"inertia", "m^5 (unit density: times the density for kg m^2)"},
+                {"surface_distances", "d_v (volume-equivalent diameters)"}};
   j["source"] = {{"file", r.source},
                  {"units", r.units},
                  {"input_vertices", r.mesh_report.input_vertices},
@@ -113,7 +114,7 @@ void write_export(const std::filesystem::path& path, ExportFormat format,
   write_file_atomic(path, [&](std::ostream& os) {
     switch (format) {
       case ExportFormat::csv:
-        os << "x,y,z,r\n";
+        os << "x [m],y [m],z [m],r [m]\n";
         for (const auto& s : spheres)
           os << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}\n", s.centre.x(), s.centre.y(), s.centre.z(), s.radius);
         break;

@@ -49,8 +49,14 @@ TEST(DemCli, RunWritesEveryOutput) {
   EXPECT_EQ(summary["particles"], 60);
   EXPECT_EQ(summary["spheres"], 80);
   EXPECT_GT(double(summary["sphere_steps_per_s"]), 0.0);
+  EXPECT_EQ(summary["units"]["sphere_steps_per_s"], "1/s");
+  EXPECT_EQ(summary["units"]["kinetic_energy"], "J");
+  for (const char* f : {"walls.vtp"}) EXPECT_TRUE(std::filesystem::exists(dir / "out" / f)) << f;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "walls.pvd"));  // the box does not move
   const std::string csv = read_text(dir / "out" / "particles_final.csv");
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass,scale");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "id,shape,material,x [m],y [m],z [m],qw,qx,qy,qz,vx [m/s],vy [m/s],vz [m/s],wx [rad/s],wy [rad/s],wz [rad/s],"
+            "mass [kg],scale");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 61);
   vtkNew<vtkXMLPolyDataReader> reader;
   reader->SetFileName((dir / "out" / "spheres_final.vtp").c_str());

@@ -55,7 +55,7 @@ TEST(Exports, TextFormatsParseBack) {
   pb::test::TempDir dir;
   const auto s = some_spheres();
   write_export(dir / "c.csv", ExportFormat::csv, s);
-  EXPECT_EQ(pb::test::read_text(dir / "c.csv").substr(0, 8), "x,y,z,r\n");
+  EXPECT_EQ(pb::test::read_text(dir / "c.csv").substr(0, 24), "x [m],y [m],z [m],r [m]\n");
   expect_same(read_table(dir / "c.csv", ',', 1), s, 4);
   write_export(dir / "c.liggghts.txt", ExportFormat::liggghts, s);
   expect_same(read_table(dir / "c.liggghts.txt", ' ', 0), s, 4);

@@ -14,11 +14,15 @@ class CsvTable {
   static CsvTable read(const std::filesystem::path& path);
 
   std::size_t rows() const { return cells_.size(); }
+  /// A column matches `name` as `name` or with a unit, `name [unit]`.
   bool has_column(const std::string& name) const { return find(name) >= 0; }
-  /// Index of column `name`; throws naming the file and the expected column.
-  int column(const std::string& name) const;
+  /// Index of column `name`; throws naming the file and the expected column. With `si_unit`,
+  /// a unit in the header must be that one (a length column, si_unit "m", may also be in
+  /// mm or um: number() then returns metres); a header without a unit is taken as SI.
+  int column(const std::string& name, const std::string& si_unit = "") const;
   const std::string& text(std::size_t row, int col) const { return cells_[row][col]; }
-  /// The cell as a finite number; throws naming file, line and column otherwise.
+  /// The cell as a finite number (in SI where column() found a length unit); throws naming
+  /// file, line and column otherwise.
   double number(std::size_t row, int col) const;
   const std::vector<std::string>& header() const { return header_; }
   const std::filesystem::path& path() const { return path_; }
@@ -27,6 +31,7 @@ class CsvTable {
   int find(const std::string& name) const;
   std::filesystem::path path_;
   std::vector<std::string> header_;
+  mutable std::vector<double> to_si_;  ///< per column, set by column(name, "m")
   std::vector<std::vector<std::string>> cells_;
 };
 

@@ -10,8 +10,10 @@
 
 namespace pb::state {
 
-inline constexpr const char* kParticlesHeader = "id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass,scale";
-inline constexpr const char* kSpheresHeader = "particle,material,x,y,z,r";
+inline constexpr const char* kParticlesHeader =
+    "id,shape,material,x [m],y [m],z [m],qw,qx,qy,qz,vx [m/s],vy [m/s],vz [m/s],wx [rad/s],wy [rad/s],wz [rad/s],mass [kg],"
+    "scale";
+inline constexpr const char* kSpheresHeader = "particle,material,x [m],y [m],z [m],r [m]";
 
 struct ParticleRow {
   long id = 0;

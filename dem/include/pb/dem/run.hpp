@@ -22,9 +22,10 @@ RunStats run_scenario_file(const std::filesystem::path& scenario_file, const Run
 /// Runs an in-memory scenario (lab tests, calibration) with the same outputs.
 RunStats run_scenario(Scenario scenario, const RunOptions& options);
 
-/// particles CSV: id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass,scale
+/// particles CSV: id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass,scale (headers
+/// with their SI units, e.g. `x [m]`: pb::state::kParticlesHeader)
 void write_particles_csv(const std::filesystem::path& path, const Simulation& sim);
-/// spheres CSV (world frame element spheres): particle,material,x,y,z,r
+/// spheres CSV (world frame element spheres): particle,material,x,y,z,r (`x [m]`, …)
 void write_spheres_csv(const std::filesystem::path& path, const Simulation& sim);
 /// VTK XML PolyData of the element spheres (raw appended binary): radius, particle id,
 /// material id, velocity.

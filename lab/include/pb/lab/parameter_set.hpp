@@ -55,6 +55,11 @@ struct Sweep {
 };
 Sweep parse_sweep(const std::string& text);
 
+/// The SI unit of a parameter path's value ("1" for friction, restitution, rolling friction,
+/// Poisson's ratio, scale and seed; "J/m^2", "kg/m^3", "Pa"; "m" for the lengths of a test's
+/// section, "s" for its times; "" where the path does not say).
+std::string parameter_unit(const std::string& path);
+
 /// The grid of several sweeps: every combination, the first sweep varying slowest.
 std::vector<ParameterSet> sweep_grid(const std::vector<Sweep>& sweeps, const ParameterSet& base = {});
 
