@@ -86,7 +86,7 @@ DischargeResult run_discharge(const Scenario& scenario, const DischargeSetup& d,
   Simulation fill(std::move(phase1));
   r.fill_settled = run_checked(fill, d.check_every, d.fill_time, rc, "discharge (fill)",
                                [&] { return settle.update(fill.time(), rms_speed(fill), fill.factories_done()); }, {},
-                               "series_fill");
+                               "series_fill", &settle);
   if (!r.fill_settled) log::warn("discharge: the fill had not settled after fill_time {} s; opening anyway", d.fill_time);
   for (double m : fill.bodies().mass) r.fill_mass += m;
 

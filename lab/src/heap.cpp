@@ -156,7 +156,7 @@ HeapResult run_heap(const Scenario& scenario, const HeapSetup& h, const RunContr
     const bool fed = sim.factories_done();
     if (fed && in_funnel == 0 && t_empty < 0) t_empty = sim.time();
     return settle.update(sim.time(), rms_speed(sim), fed && in_funnel == 0);
-  }, ck);
+  }, ck, "series", &settle);
   finished = r.settled;
   ck.save_now();
   if (!r.settled) log::warn("heap: stopped at max_time {} s before the heap settled", h.max_time);

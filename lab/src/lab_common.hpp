@@ -87,9 +87,10 @@ nlohmann::json resume_lab_run(Simulation& sim, const RunControl& rc, const std::
 /// grid), until `check` returns true or `max_time` is reached; saves checkpoints, reports
 /// progress, honours cancellation. Returns true if `check` stopped it. With an output folder
 /// and the scenario's `output.every`, a ParaView series goes to <out>/`series` (dem::SnapshotSeries).
+/// With `settle`, progress reports how far the bed is from settled.
 bool run_checked(Simulation& sim, double check_dt, double max_time, const RunControl& rc, const std::string& label,
                  const std::function<bool()>& check, const Checkpointing& checkpoints = {},
-                 const std::string& series = "series");
+                 const std::string& series = "series", const SettleTracker* settle = nullptr);
 
 // ---- measurements --------------------------------------------------------------------
 struct ElementData {

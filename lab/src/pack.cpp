@@ -77,7 +77,8 @@ PackResult run_pack(const Scenario& scenario, const PackSetup& p, const RunContr
   }
   PackResult r;
   r.settled = finished || run_checked(sim, p.check_every, p.max_time, rc, "pack",
-                          [&] { return settle.update(sim.time(), rms_speed(sim), sim.factories_done()); }, ck);
+                          [&] { return settle.update(sim.time(), rms_speed(sim), sim.factories_done()); }, ck, "series",
+                          &settle);
   finished = r.settled;
   ck.save_now();
   if (!r.settled) log::warn("pack: stopped at max_time {} s before the bed settled", p.max_time);

@@ -80,19 +80,29 @@ double fed_fraction(const Simulation& sim) {
 
 std::function<void(const Progress&)> progress_printer() {
   return [](const Progress& p) {
-    log::info("{}: t = {:.3f} s (max {:.3g}), fed {:.0f} %, {} particles, rms speed {:.3g} m/s, {:.3g} sphere-steps/s, "
-              "ETA ≤ {:.0f} s",
-              p.label, p.time, p.max_time, 100 * p.fed, p.particles, p.rms_speed, p.sphere_steps_per_s, p.eta_seconds);
+    std::string state;
+    if (p.fed < 1) {
+      state = fmt::format("fed {:.0f} %", 100 * p.fed);
+      if (std::isfinite(p.feed_eta_seconds)) state += fmt::format(" (feed done in ~{:.0f} s)", p.feed_eta_seconds);
+    } else if (p.settle_need > 0) {
+      state = fmt::format("fed 100 %, settling: rms speed {:.3g} m/s, needs < {:.3g} m/s for {:.3g} s ({:.0f} % so far)",
+                          p.rms_speed, p.settle_speed, p.settle_need, 100 * std::min(1.0, p.settle_quiet / p.settle_need));
+    } else {
+      state = fmt::format("rms speed {:.3g} m/s", p.rms_speed);
+    }
+    log::info("{}: t = {:.3f} s (max {:.3g}), {}, {} particles, {:.3g} sphere-steps/s, ETA ≤ {:.0f} s", p.label, p.time,
+              p.max_time, state, p.particles, p.sphere_steps_per_s, p.eta_seconds);
   };
 }
 
 bool run_checked(Simulation& sim, double check_dt, double max_time, const RunControl& rc, const std::string& label,
-                 const std::function<bool()>& check, const Checkpointing& ck, const std::string& series) {
+                 const std::function<bool()>& check, const Checkpointing& ck, const std::string& series,
+                 const SettleTracker* settle) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   auto last = start;
   const long steps0 = sim.stats().steps;
-  const double t0 = sim.time();
+  const double t0 = sim.time(), fed0 = fed_fraction(sim);
   auto next_on_grid = [&](double every) { return (std::floor(sim.time() / every + 0.5) + 1) * every; };
   double next_check = next_on_grid(check_dt);
   double next_ck = ck.every > 0 ? next_on_grid(ck.every) : std::numeric_limits<double>::infinity();
@@ -129,6 +139,12 @@ bool run_checked(Simulation& sim, double check_dt, double max_time, const RunCon
         p.rms_speed = rms_speed(sim);
         p.sphere_steps_per_s = (sim.stats().steps - steps0) / wall * sim.elements().size();
         p.eta_seconds = sim.time() > t0 ? wall * (max_time - sim.time()) / (sim.time() - t0) : 0.0;
+        if (p.fed < 1 && p.fed > fed0) p.feed_eta_seconds = wall * (1 - p.fed) / (p.fed - fed0);
+        if (settle) {
+          p.settle_speed = settle->spec.speed;
+          p.settle_need = settle->spec.time;
+          p.settle_quiet = settle->since >= 0 ? sim.time() - settle->since : 0.0;
+        }
         rc.progress(p);
       }
     }

@@ -132,10 +132,16 @@ Clump ClumpBuilder::build(int n) {
 Clump ClumpBuilder::build_for_iou(double target, int max_n) {
   require(target > 0.0 && target < 1.0, fmt::format("shape: --target-iou must be in (0, 1) (got {})", target));
   require(max_n >= 1, "shape: --max-spheres must be at least 1");
-  // Doubling, then bisection between the last miss and the first hit.
+  // Doubling, then bisection between the last miss and the first hit; one progress line per try.
   int lo = 0, hi = -1;
+  auto reaches = [&](int n) {
+    const Clump c = build(n);
+    log::info("shape: target IoU {}: N = {} gives {:.4f} in {:.2f} s ({})", target, n, c.quality.iou, c.seconds,
+              hi < 0 ? fmt::format("doubling, up to {}", max_n) : fmt::format("bisecting {}..{}", lo, hi));
+    return c.quality.iou >= target;
+  };
   for (int n = 1;; n = std::min(2 * n, max_n)) {
-    if (build(n).quality.iou >= target) {
+    if (reaches(n)) {
       hi = n;
       break;
     }
@@ -150,7 +156,7 @@ Clump ClumpBuilder::build_for_iou(double target, int max_n) {
   }
   while (hi - lo > 1) {
     const int mid = (lo + hi) / 2;
-    if (build(mid).quality.iou >= target) hi = mid; else lo = mid;
+    if (reaches(mid)) hi = mid; else lo = mid;
   }
   return build(hi);
 }

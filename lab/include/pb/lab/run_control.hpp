@@ -5,6 +5,7 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -22,6 +23,11 @@ struct Progress {
   double rms_speed = 0;        ///< [m/s]
   double sphere_steps_per_s = 0;
   double eta_seconds = 0;      ///< wall time to max_time at the current rate (an upper bound)
+  /// While feeding: wall time to the end of the feed at the current feed rate (NaN: unknown).
+  double feed_eta_seconds = std::numeric_limits<double>::quiet_NaN();
+  /// Tests that wait for the bed to settle: the rms speed it must stay below, for how long,
+  /// and how long it has so far (settle_need 0: the test does not settle).
+  double settle_speed = 0, settle_need = 0, settle_quiet = 0;
 };
 
 struct RunControl {
