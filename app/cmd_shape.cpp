@@ -29,6 +29,7 @@ struct ShapeArgs {
   std::string units = "mm";
   std::string frame = "principal";
   std::vector<std::string> exports;
+  double density = 1000;
   bool repair = false;
   bool no_volume_match = false;
   bool no_refine = false;
@@ -123,7 +124,7 @@ int run_shape(const ShapeArgs& a) {
   const auto spheres = spheres_in_output_frame(rec);
   for (auto e : exports) {
     const auto path = export_path(out, e);
-    write_export(path, e, spheres);
+    write_export(path, e, spheres, a.density, a.mesh);
     log::info("shape: wrote {}", path.string());
   }
   log::info("shape: wrote {}", out.string());
@@ -153,6 +154,10 @@ void add_shape_command(CLI::App& app, Action& action) {
   cmd->add_option("--export", args->exports, "Extra outputs, comma separated")
       ->check(CLI::IsMember({"csv", "liggghts", "yade", "edem", "vtk"}))
       ->delimiter(',');
+  cmd->add_option("--density", args->density,
+                  "Particle density [kg/m^3] for the mass and inertia in the LIGGGHTS template (--export liggghts)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_flag("--repair", args->repair, "Fill holes and drop degenerate faces instead of failing");
   cmd->add_flag("--no-volume-match", args->no_volume_match, "Do not scale/translate to the mesh volume and centre of mass");
   cmd->add_flag("--no-refine", args->no_refine, "Skip the NLopt refinement (inscribed greedy medial balls only)");

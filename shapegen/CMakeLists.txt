@@ -14,6 +14,7 @@ add_library(pb_shapegen STATIC
   src/clump_io.cpp
   src/export_vtk.cpp
   src/sweep_report.cpp
+  src/code_exports.cpp
   src/synthetic_grains.cpp)
 target_include_directories(pb_shapegen PUBLIC include PRIVATE src)
 target_link_libraries(pb_shapegen

@@ -11,7 +11,7 @@ add_executable(pb_tests
 target_include_directories(pb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pb_tests PRIVATE pb_shapegen pb_core GTest::gtest_main pb_warnings
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
-target_compile_definitions(pb_tests PRIVATE PB_CLI="$<TARGET_FILE:powderbench>")
+target_compile_definitions(pb_tests PRIVATE PB_CLI="$<TARGET_FILE:powderbench>" PB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(pb_tests powderbench)
 gtest_discover_tests(pb_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 

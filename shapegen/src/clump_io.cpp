@@ -6,6 +6,7 @@
 
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
+#include "pb/shapegen/code_exports.hpp"
 
 namespace pb::shapegen {
 namespace {
@@ -108,9 +109,30 @@ std::filesystem::path export_path(const std::filesystem::path& clump_json, Expor
   return base.string() + suffix;
 }
 
-void write_export(const std::filesystem::path& path, ExportFormat format,
-                  const std::vector<Sphere>& spheres) {
-  if (format == ExportFormat::vtk) return write_spheres_vtp(path, spheres);
+namespace {
+
+/// <stem>.NAME for an export path <stem>.liggghts.txt / <stem>.yade.txt.
+std::filesystem::path sibling(const std::filesystem::path& path, const char* ext) {
+  auto p = path;
+  return p.replace_extension(ext);
+}
+
+}  // namespace
+
+void write_export(const std::filesystem::path& path, ExportFormat format, const std::vector<Sphere>& input,
+                  double density, const std::string& source) {
+  if (format == ExportFormat::vtk) return write_spheres_vtp(path, input);
+  const std::string from = source.empty() ? path.filename().string() : source;
+  std::vector<Sphere> spheres = input;
+  if (format == ExportFormat::liggghts || format == ExportFormat::yade) {
+    require(density > 0 && std::isfinite(density), "shape: --density must be positive");
+    const CentredClump c = centred_clump(input);
+    spheres = c.spheres;
+    if (format == ExportFormat::liggghts)
+      write_file_atomic(sibling(path, ".in"), liggghts_template(c, path.filename().string(), density, from));
+    else
+      write_file_atomic(sibling(path, ".py"), yade_script(c, from));
+  }
   write_file_atomic(path, [&](std::ostream& os) {
     switch (format) {
       case ExportFormat::csv:
@@ -120,7 +142,8 @@ void write_export(const std::filesystem::path& path, ExportFormat format,
         break;
       case ExportFormat::liggghts:
         // `fix ID all particletemplate/multisphere ... nspheres N ... spheres file PATH`:
-        // one "x y z r" per line, metres.
+        // one "x y z r" per line, metres, about the centre of mass (the .in file's mass and
+        // inertia assume it there).
         for (const auto& s : spheres)
           os << fmt::format("{:.9g} {:.9g} {:.9g} {:.9g}\n", s.centre.x(), s.centre.y(), s.centre.z(), s.radius);
         break;

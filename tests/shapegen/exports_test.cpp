@@ -6,12 +6,17 @@
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "pb/core/error.hpp"
 #include "pb/shapegen/clump_io.hpp"
+#include "pb/shapegen/code_exports.hpp"
 #include "pb/shapegen/mesh_io.hpp"
 #include "pb/shapegen/synthetic_grains.hpp"
 #include "support/temp_dir.hpp"
@@ -57,11 +62,14 @@ TEST(Exports, TextFormatsParseBack) {
   write_export(dir / "c.csv", ExportFormat::csv, s);
   EXPECT_EQ(pb::test::read_text(dir / "c.csv").substr(0, 24), "x [m],y [m],z [m],r [m]\n");
   expect_same(read_table(dir / "c.csv", ',', 1), s, 4);
+  // LIGGGHTS and Yade get the clump about its centre of mass.
+  const auto centred = centred_clump(s);
+  EXPECT_LT(centred.union_properties.centroid.norm(), 1e-12);
   write_export(dir / "c.liggghts.txt", ExportFormat::liggghts, s);
-  expect_same(read_table(dir / "c.liggghts.txt", ' ', 0), s, 4);
+  expect_same(read_table(dir / "c.liggghts.txt", ' ', 0), centred.spheres, 4);
   write_export(dir / "c.yade.txt", ExportFormat::yade, s);
   const auto yade = read_table(dir / "c.yade.txt", ' ', 0);
-  expect_same(yade, s, 5);
+  expect_same(yade, centred.spheres, 5);
   for (const auto& r : yade) EXPECT_EQ(r[4], 0.0);  // one clump id
   write_export(dir / "c.edem.csv", ExportFormat::edem, s);
   expect_same(read_table(dir / "c.edem.csv", ',', 1), s, 4);
@@ -84,6 +92,123 @@ TEST(Exports, VtpParsesBackWithVtk) {
     for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(p[k], s[i].centre[k]);
     EXPECT_DOUBLE_EQ(r->GetTuple1(i), s[i].radius);
   }
+}
+
+/// The numbers after `key` on the `fix` line of a LIGGGHTS snippet.
+std::vector<double> numbers_after(const std::string& text, const std::string& key, int count) {
+  const std::string fix = text.substr(text.find("\nfix ") + 1);
+  const auto at = fix.find(" " + key + " ");
+  std::vector<double> out;
+  if (at == std::string::npos) return out;
+  std::stringstream ss(fix.substr(at + key.size() + 2));
+  double v = 0;
+  while (static_cast<int>(out.size()) < count && ss >> v) out.push_back(v);
+  return out;
+}
+
+TEST(Exports, LiggghtsTemplateCarriesTheExactMassAndInertia) {
+  pb::test::TempDir dir;
+  const auto s = some_spheres();
+  write_export(dir / "c.liggghts.txt", ExportFormat::liggghts, s, 2500.0, "grain.stl");
+  const std::string in = pb::test::read_text(dir / "c.liggghts.in");
+  const auto c = centred_clump(s);
+  EXPECT_NE(in.find("particletemplate/multisphere"), std::string::npos);
+  EXPECT_NE(in.find("spheres file c.liggghts.txt"), std::string::npos);
+  EXPECT_EQ(numbers_after(in, "nspheres", 1), std::vector<double>{3});
+  const auto mass = numbers_after(in, "mass", 1);
+  ASSERT_EQ(mass.size(), 1u);
+  EXPECT_NEAR(mass[0], 2500.0 * c.union_properties.volume, 1e-8 * mass[0]);
+  // The union's volume, not the sum of the spheres' (they overlap).
+  double sum = 0;
+  for (const auto& sp : s) sum += 4.0 / 3.0 * M_PI * std::pow(sp.radius, 3);
+  EXPECT_LT(c.union_properties.volume, 0.99 * sum);
+  const auto I = numbers_after(in, "inertia_tensor", 6);
+  ASSERT_EQ(I.size(), 6u);
+  const Eigen::Matrix3d J = 2500.0 * c.union_properties.inertia;
+  const double want[6] = {J(0, 0), J(0, 1), J(0, 2), J(1, 1), J(1, 2), J(2, 2)};
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(I[k], want[k], 1e-8 * J.norm()) << k;
+  const long seed = std::stol(in.substr(in.find("multisphere ") + 12));
+  EXPECT_GT(seed, 10000);
+  EXPECT_EQ(next_prime(seed - 1), seed);  // a prime
+  EXPECT_EQ(next_prime(10000), 10007);
+}
+
+/// A runnable LIGGGHTS 3.8: $PB_LIGGGHTS, or the one scripts/liggghts_env.sh unpacks.
+std::string liggghts_command() {
+  if (const char* env = std::getenv("PB_LIGGGHTS")) return env;
+  const std::filesystem::path root = std::filesystem::path(PB_SOURCE_DIR) / ".cache/liggghts";
+  if (!std::filesystem::exists(root / "usr/bin/liggghts")) return "";
+  return "LD_LIBRARY_PATH=" + (root / "usr/lib/x86_64-linux-gnu").string() + " " + (root / "usr/bin/liggghts").string();
+}
+
+TEST(Exports, LiggghtsRunsTheTemplateWithItsMassAndInertia) {
+  const std::string liggghts = liggghts_command();
+  if (liggghts.empty()) GTEST_SKIP() << "no LIGGGHTS (set PB_LIGGGHTS or run scripts/liggghts_compare.sh once)";
+  pb::test::TempDir dir;
+  const auto s = some_spheres();
+  write_export(dir / "c.liggghts.txt", ExportFormat::liggghts, s, 2500.0);
+  pb::test::write_text(dir / "in.test", R"(atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+units si
+region domain block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box
+create_box 1 domain
+neighbor 0.0002 bin
+fix m1 all property/global youngsModulus peratomtype 1e7
+fix m2 all property/global poissonsRatio peratomtype 0.25
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep 1e-6
+fix gravi all gravity 9.81 vector 0.0 0.0 -1.0
+include c.liggghts.in
+fix pdd all particledistribution/discrete 32452843 1 pts1 1.0
+region ins block -0.004 0.004 -0.004 0.004 -0.004 0.004 units box
+fix ins all insert/pack seed 86028157 distributiontemplate pdd insert_every once overlapcheck yes all_in yes particles_in_region 3 region ins
+fix ms all multisphere
+run 100
+)");
+  const std::string cmd = "cd " + dir.path().string() + " && " + liggghts + " -in in.test -log log.txt >out.txt 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << pb::test::read_text(dir / "out.txt");
+  const std::string log = pb::test::read_text(dir / "log.txt");
+  EXPECT_NE(log.find("inserted 3 particle templates"), std::string::npos) << log;
+  const auto c = centred_clump(s);
+  const double mass = std::stod(log.substr(log.find("mass = ") + 7));
+  EXPECT_NEAR(mass, 2500.0 * c.union_properties.volume, 1e-6 * mass);
+  // LIGGGHTS's principal moments: the eigenvalues of the tensor we gave it.
+  const std::string label = "Principal moments of inertia_: ";
+  const auto at = log.find(label);
+  ASSERT_NE(at, std::string::npos);
+  std::stringstream ss(log.substr(at + label.size()));
+  std::vector<double> moments(3);
+  char comma = 0;
+  ss >> moments[0] >> comma >> moments[1] >> comma >> moments[2];
+  std::sort(moments.begin(), moments.end());
+  const Eigen::Vector3d want = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(2500.0 * c.union_properties.inertia).eigenvalues();
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(moments[k], want[k], 1e-6 * want[k]) << k;
+}
+
+TEST(Exports, YadeScriptIsPythonWithTheClump) {
+  if (std::system("python3 -c pass >/dev/null 2>&1") != 0) GTEST_SKIP() << "no python3";
+  pb::test::TempDir dir;
+  const auto s = some_spheres();
+  write_export(dir / "c.yade.txt", ExportFormat::yade, s);
+  // Python's own parser, and the literal lists Yade's clumpTemplate receives.
+  const std::string script = "import ast, sys\n"
+                             "tree = ast.parse(open(sys.argv[1]).read())\n"
+                             "vals = {t.targets[0].id: ast.literal_eval(t.value) for t in tree.body\n"
+                             "        if isinstance(t, ast.Assign) and t.targets[0].id in ('relRadii', 'relPositions')}\n"
+                             "calls = [n for n in ast.walk(tree) if isinstance(n, ast.Call) and getattr(n.func, 'attr', '') == 'clumpTemplate']\n"
+                             "assert len(calls) == 1 and {k.arg for k in calls[0].keywords} == {'relRadii', 'relPositions'}\n"
+                             "for r, p in zip(vals['relRadii'], vals['relPositions']): print(p[0], p[1], p[2], r)\n";
+  pb::test::write_text(dir / "check.py", script);
+  const std::string cmd = "python3 " + (dir / "check.py").string() + " " + (dir / "c.yade.py").string() + " > " +
+                          (dir / "rows.txt").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  expect_same(read_table(dir / "rows.txt", ' ', 0), centred_clump(s).spheres, 4);
 }
 
 TEST(Exports, UnknownFormatIsAnError) { EXPECT_THROW(parse_export_format("stl"), pb::Error); }
@@ -109,7 +234,8 @@ TEST(Exports, CliWritesClumpJsonAndAllExports) {
   const auto spheres = read_clump_spheres(out);
   ASSERT_EQ(spheres.size(), 6u);
   expect_same(read_table(dir / "grain.clump.csv", ',', 1), spheres, 4);
-  for (const char* f : {"grain.clump.liggghts.txt", "grain.clump.yade.txt", "grain.clump.edem.csv", "grain.clump.vtp"})
+  for (const char* f : {"grain.clump.liggghts.txt", "grain.clump.liggghts.in", "grain.clump.yade.txt", "grain.clump.yade.py",
+                        "grain.clump.edem.csv", "grain.clump.vtp"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   // mm vs m units: the same file read as metres is 1000x larger in d_v.
   ASSERT_EQ(pb::test::run_cli("shape " + (dir / "grain.stl").string() + " -n 2 --units m -o " + (dir / "m.json").string()), 0);

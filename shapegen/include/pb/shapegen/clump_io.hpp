@@ -35,9 +35,11 @@ enum class ExportFormat { csv, liggghts, yade, edem, vtk };
 ExportFormat parse_export_format(const std::string& name);
 /// File name of an export next to CLUMP.json: clump.csv, clump.liggghts.txt, ...
 std::filesystem::path export_path(const std::filesystem::path& clump_json, ExportFormat f);
-/// Writes one export atomically. Coordinates in metres.
-void write_export(const std::filesystem::path& path, ExportFormat format,
-                  const std::vector<Sphere>& spheres);
+/// Writes one export atomically. Coordinates in metres. liggghts: the sphere file about the
+/// centre of mass and, beside it, <stem>.liggghts.in with the template fix for `density`
+/// [kg/m^3]; yade: the textClumps file and <stem>.yade.py with a clumpTemplate.
+void write_export(const std::filesystem::path& path, ExportFormat format, const std::vector<Sphere>& spheres,
+                  double density = 1000.0, const std::string& source = "");
 /// VTK XML PolyData (.vtp): one point per sphere with "radius" and "diameter" arrays.
 void write_spheres_vtp(const std::filesystem::path& path, const std::vector<Sphere>& spheres);
 
