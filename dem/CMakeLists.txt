@@ -26,6 +26,7 @@ add_library(pb_dem STATIC
   src/run.cpp
   src/snapshots.cpp
   src/wall_geometry.cpp
+  src/liggghts_deck.cpp
   src/output_files.cpp
   src/state_tables.cpp)
 target_include_directories(pb_dem PUBLIC include PRIVATE src)

@@ -24,6 +24,7 @@ add_executable(pb_dem_tests
   dem/checkpoint_test.cpp
   dem/size_distribution_test.cpp
   dem/wall_geometry_test.cpp
+  dem/liggghts_deck_test.cpp
   dem/scenario_file_test.cpp
   dem/cli_run_test.cpp
   dem/lab_measure_test.cpp

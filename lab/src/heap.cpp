@@ -46,8 +46,6 @@ HeapSetup read_heap_setup(const ConfigNode& c, const Scenario& s) {
   return h;
 }
 
-namespace {
-
 /// The scenario of the test: the config's, scaled, with the box, the funnel and the feed.
 Scenario heap_scenario(Scenario sc, const HeapSetup& h) {
   scale_shapes(sc, h.scale);
@@ -67,6 +65,8 @@ Scenario heap_scenario(Scenario sc, const HeapSetup& h) {
   sc.check();
   return sc;
 }
+
+namespace {
 
 /// Outlet mass fraction per material in bins of `bin` seconds, for the materials in the heap.
 OutletSeries outlet_series(const std::vector<Passage>& passages, double bin, const dem::MaterialTable& mats,

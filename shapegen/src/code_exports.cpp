@@ -13,18 +13,6 @@ CentredClump centred_clump(const std::vector<Sphere>& spheres) {
   return c;
 }
 
-long next_prime(long n) {
-  auto prime = [](long k) {
-    if (k < 2) return false;
-    for (long d = 2; d * d <= k; ++d)
-      if (k % d == 0) return false;
-    return true;
-  };
-  long k = n + 1;
-  while (!prime(k)) ++k;
-  return k;
-}
-
 std::string liggghts_template(const CentredClump& c, const std::string& sphere_file, double density,
                               const std::string& source) {
   const double mass = density * c.union_properties.volume;

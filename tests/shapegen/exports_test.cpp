@@ -129,8 +129,8 @@ TEST(Exports, LiggghtsTemplateCarriesTheExactMassAndInertia) {
   for (int k = 0; k < 6; ++k) EXPECT_NEAR(I[k], want[k], 1e-8 * J.norm()) << k;
   const long seed = std::stol(in.substr(in.find("multisphere ") + 12));
   EXPECT_GT(seed, 10000);
-  EXPECT_EQ(next_prime(seed - 1), seed);  // a prime
-  EXPECT_EQ(next_prime(10000), 10007);
+  EXPECT_EQ(pb::next_prime(seed - 1), seed);  // a prime
+  EXPECT_EQ(pb::next_prime(10000), 10007);
 }
 
 /// A runnable LIGGGHTS 3.8: $PB_LIGGGHTS, or the one scripts/liggghts_env.sh unpacks.

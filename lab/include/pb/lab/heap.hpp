@@ -55,6 +55,10 @@ struct HeapResult {
 /// The `heap:` section; material and shape names resolved in `s`.
 HeapSetup read_heap_setup(const ConfigNode& section, const dem::Scenario& s);
 HeapResult run_heap(const dem::Scenario& s, const HeapSetup& setup, const RunControl& rc = {});
+
+/// The scenario run_heap runs: the config's, scaled, with the box, the funnel and the feed,
+/// for max_time (e.g. to export it to another code).
+dem::Scenario heap_scenario(dem::Scenario s, const HeapSetup& setup);
 nlohmann::json to_json(const HeapResult& r);
 
 }  // namespace pb::lab

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "pb/core/mass_properties.hpp"
+#include "pb/core/primes.hpp"
 #include "pb/core/sphere.hpp"
 
 namespace pb::shapegen {
@@ -27,8 +28,5 @@ std::string liggghts_template(const CentredClump& c, const std::string& sphere_f
 /// A Python file for Yade: the spheres, `template = clumpTemplate(relRadii=…, relPositions=…)`
 /// and `add_clump(centre)`, which appends one clump to O.bodies.
 std::string yade_script(const CentredClump& c, const std::string& source);
-
-/// The smallest prime above n (LIGGGHTS seeds must be primes > 10000).
-long next_prime(long n);
 
 }  // namespace pb::shapegen
