@@ -18,6 +18,7 @@ void add_export_commands(CLI::App& app, Action& action) {
   struct Args {
     std::string config, out, dump, deck;
     double duration = 0;
+    long seed = -1;
   };
   auto a = std::make_shared<Args>();
   auto* ex = app.add_subcommand("export", "Write a run for another code");
@@ -31,6 +32,7 @@ void add_export_commands(CLI::App& app, Action& action) {
   lg->add_option("-o,--out", a->out, "Deck folder (default: <config stem>_liggghts)");
   lg->add_option("--duration", a->duration, "Simulated time to run [s] (default: the scenario's duration, or the heap's max_time)")
       ->check(CLI::PositiveNumber);
+  lg->add_option("--seed", a->seed, "Seed for the deck's insertion seeds (default: the config's seed)")->check(CLI::NonNegativeNumber);
   lg->callback([&action, a] {
     action = [a] {
       const std::filesystem::path out = a->out.empty() ? std::filesystem::path(a->config).stem().string() + "_liggghts" : a->out;
@@ -43,6 +45,7 @@ void add_export_commands(CLI::App& app, Action& action) {
       } else {
         s = dem::load_scenario(a->config);
       }
+      if (a->seed >= 0) s.seed = static_cast<unsigned long>(a->seed);
       dem::DeckOptions o;
       o.duration = a->duration;
       o.source = a->config;

@@ -19,9 +19,10 @@
 namespace pb::dem {
 namespace {
 
-/// Distinct prime seeds, one per fix that takes one.
+/// Distinct prime seeds, one per fix that takes one, following the scenario's seed.
 struct Seeds {
-  long last = 15485862;
+  long last;
+  explicit Seeds(unsigned long seed) : last(15485862 + 104729 * static_cast<long>(seed % 10000)) {}
   long next() { return last = next_prime(last + 1000); }
 };
 
@@ -160,7 +161,7 @@ DeckReport write_liggghts_deck(const Scenario& s, const std::filesystem::path& d
   }
 
   // One template per factory, its distribution, its insertion.
-  Seeds seeds;
+  Seeds seeds(s.seed);
   int multisphere_type = 0;
   for (std::size_t f = 0; f < s.factories.size(); ++f) {
     const Factory& fa = s.factories[f];

@@ -12,6 +12,7 @@
 #include "dem_fixtures.hpp"
 #include "pb/core/error.hpp"
 #include "pb/dem/liggghts_deck.hpp"
+#include "support/liggghts.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pb::dem {
@@ -142,16 +143,8 @@ TEST(LiggghtsDeck, DumpsReadBackAndBadOnesAreRefused) {
   EXPECT_THROW(read_liggghts_dump(dir / "short.dump", {"glass"}), Error);
 }
 
-/// A runnable LIGGGHTS 3.8: $PB_LIGGGHTS, or the one scripts/liggghts_env.sh unpacks.
-std::string liggghts_command() {
-  if (const char* env = std::getenv("PB_LIGGGHTS")) return env;
-  const std::filesystem::path root = std::filesystem::path(PB_SOURCE_DIR) / ".cache/liggghts";
-  if (!std::filesystem::exists(root / "usr/bin/liggghts")) return "";
-  return "LD_LIBRARY_PATH=" + (root / "usr/lib/x86_64-linux-gnu").string() + " " + (root / "usr/bin/liggghts").string();
-}
-
 TEST(LiggghtsDeck, TheExportedFeedRunsInLiggghtsAndReadsBack) {
-  const std::string liggghts = liggghts_command();
+  const std::string liggghts = pb::test::liggghts_command();
   if (liggghts.empty()) GTEST_SKIP() << "no LIGGGHTS (set PB_LIGGGHTS or run scripts/liggghts_compare.sh once)";
   const Scenario s = feed_scenario();
   pb::test::TempDir dir;

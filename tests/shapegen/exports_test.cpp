@@ -19,6 +19,7 @@
 #include "pb/shapegen/code_exports.hpp"
 #include "pb/shapegen/mesh_io.hpp"
 #include "pb/shapegen/synthetic_grains.hpp"
+#include "support/liggghts.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
@@ -133,16 +134,8 @@ TEST(Exports, LiggghtsTemplateCarriesTheExactMassAndInertia) {
   EXPECT_EQ(pb::next_prime(10000), 10007);
 }
 
-/// A runnable LIGGGHTS 3.8: $PB_LIGGGHTS, or the one scripts/liggghts_env.sh unpacks.
-std::string liggghts_command() {
-  if (const char* env = std::getenv("PB_LIGGGHTS")) return env;
-  const std::filesystem::path root = std::filesystem::path(PB_SOURCE_DIR) / ".cache/liggghts";
-  if (!std::filesystem::exists(root / "usr/bin/liggghts")) return "";
-  return "LD_LIBRARY_PATH=" + (root / "usr/lib/x86_64-linux-gnu").string() + " " + (root / "usr/bin/liggghts").string();
-}
-
 TEST(Exports, LiggghtsRunsTheTemplateWithItsMassAndInertia) {
-  const std::string liggghts = liggghts_command();
+  const std::string liggghts = pb::test::liggghts_command();
   if (liggghts.empty()) GTEST_SKIP() << "no LIGGGHTS (set PB_LIGGGHTS or run scripts/liggghts_compare.sh once)";
   pb::test::TempDir dir;
   const auto s = some_spheres();
