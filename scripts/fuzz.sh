@@ -28,6 +28,6 @@ for target in mesh scenario image csv checkpoint; do
     echo "fuzz: $target found a problem (the input is in build-fuzz/)"
     exit 1
   fi
-  grep -E "^#[0-9]+ *(DONE|pulse)" "$work/$target.log" | tail -1
+  grep -E "^#[0-9]+" "$work/$target.log" | tail -1 || true
 done
 echo "fuzz: all targets clean"

@@ -87,6 +87,11 @@ TEST(ScenarioFile, BadInputNamesFileAndKey) {
   pb::test::TempDir dir;
   expect_error(dir, replace(kGood, "seed: 3", "seed: 3\ncolour: red"), "colour: unknown key");
   expect_error(dir, replace(kGood, "duration: 0.01", "duration: soon"), "duration: must be a number");
+  // A byte that is not UTF-8 (found by fuzz_scenario: it reached the error message as an
+  // "internal error" from the JSON library).
+  expect_error(dir, replace(kGood, "duration: 0.01", "duration: \x85.01"), "not UTF-8 text");
+  // A map as a key (fuzz_scenario: yaml-cpp's "bad conversion" escaped as an internal error).
+  expect_error(dir, replace(kGood, "duration: 0.01", "duration: 0.01\n{a: 1}: 2"), "a key must be a plain name");
   expect_error(dir, replace(kGood, "duration: 0.01", "duration: .nan"), "duration: must be finite");
   expect_error(dir, replace(kGood, "  - {pair: [glass, perspex], restitution: 0.5, friction: 0.3}\n", ""),
                "[glass, perspex]");
