@@ -44,7 +44,7 @@ add_executable(pb_imaging_tests
 target_include_directories(pb_imaging_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pb_imaging_tests PRIVATE pb_imaging pb_plot pb_core GTest::gtest_main pb_warnings fmt::fmt)
 add_dependencies(pb_imaging_tests powderbench)
-target_compile_definitions(pb_imaging_tests PRIVATE PB_CLI="$<TARGET_FILE:powderbench>")
+target_compile_definitions(pb_imaging_tests PRIVATE PB_CLI="$<TARGET_FILE:powderbench>" PB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(pb_imaging_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # A suite of the newer modules: its sources, the libraries it tests.

@@ -1,7 +1,38 @@
-// PNG/JPEG input and output through Debian's libstb (stb_image, stb_image_write).
+// PNG/JPEG input and output with Debian's stb headers (libstb-dev), compiled here as static
+// functions: a shared stbi_load would bind to whichever library exports it first, and assimp's
+// libdraco exports an older stb_image (fuzz_image: 1.2 GB allocated for a 232-byte PNG).
 #include <fmt/format.h>
+
+#include <cstdlib>
+#include <limits>
+
+namespace {
+// stb's zlib grows its output buffer as long as the stream goes on, whatever the header says:
+// each of its allocations is held to what the image's own size can need.
+thread_local std::size_t stb_allocation_limit = std::numeric_limits<std::size_t>::max();
+void* stb_malloc(std::size_t n) { return n > stb_allocation_limit ? nullptr : std::malloc(n); }
+void* stb_realloc(void* p, std::size_t n) { return n > stb_allocation_limit ? nullptr : std::realloc(p, n); }
+}  // namespace
+#define STBI_MALLOC(n) stb_malloc(n)
+#define STBI_REALLOC(p, n) stb_realloc(p, n)
+#define STBI_FREE(p) std::free(p)
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_ONLY_PNG
+#define STBI_ONLY_JPEG
+#define STBI_MAX_DIMENSIONS 100000
 #include <stb/stb_image.h>
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb/stb_image_write.h>
+#pragma GCC diagnostic pop
 
 #include <algorithm>
 #include <fstream>
@@ -55,7 +86,10 @@ Image read_image(const std::filesystem::path& path) {
   if (w <= 0 || h <= 0 || static_cast<double>(w) * h > kMaxImagePixels)
     throw Error(fmt::format("{}: {} × {} pixels is more than the {:.0f} megapixels read (a damaged header?)", path.string(), w,
                             h, kMaxImagePixels / 1e6));
+  // The largest buffer a valid file needs: 16-bit RGBA rows with their filter bytes, and slack.
+  stb_allocation_limit = static_cast<std::size_t>(w) * h * 8 + static_cast<std::size_t>(h) + (16u << 20);
   unsigned char* data = stbi_load(path.c_str(), &w, &h, &channels, 3);
+  stb_allocation_limit = std::numeric_limits<std::size_t>::max();
   if (!data)
     throw Error(fmt::format("{}: cannot read the image ({}); PNG and JPEG are supported", path.string(),
                             stbi_failure_reason() ? stbi_failure_reason() : "unknown reason"));

@@ -126,6 +126,18 @@ TEST(PixelAnalysis, BadInputsAreClearErrors) {
   EXPECT_EQ(parse_colour("white", "x"), (Rgb{255, 255, 255}));
 }
 
+// fuzz_image: an 8 × 6 PNG with a damaged zlib stream. Decoded by the stb_image that assimp's
+// libdraco exports, it allocated 1.2 GB; our own copy refuses it.
+TEST(PixelAnalysis, ADamagedPngIsACleanError) {
+  const auto p = std::filesystem::path(PB_SOURCE_DIR) / "tests/fuzz/corpus/image/regression_zlib_oom.png";
+  try {
+    read_image(p);
+    FAIL() << "decoded a damaged PNG";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot read the image"), std::string::npos) << e.what();
+  }
+}
+
 // Tiny files whose headers claim gigapixels, and formats stb would decode but we do not read.
 TEST(PixelAnalysis, ImageHeadersAreCheckedBeforeDecoding) {
   test::TempDir dir;
