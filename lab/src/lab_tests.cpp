@@ -2,7 +2,9 @@
 #include "pb/lab/lab_tests.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <map>
 
 #include "lab_plots.hpp"
@@ -134,7 +136,11 @@ nlohmann::json run_lab_sweep(const LabConfig& config, const std::vector<Sweep>& 
   for (const auto& point : grid) check_parameters(config, point);  // every point, before the first run
   nlohmann::json rows = nlohmann::json::array();
   std::string csv;
-  for (const auto& sw : sweeps) csv += sw.path + ",";
+  for (const auto& sw : sweeps) {  // a pair path's comma would split the column: `;` in the header
+    std::string name = sw.path;
+    std::replace(name.begin(), name.end(), ',', ';');
+    csv += name + ",";
+  }
   for (const auto& h : headline_quantities()) csv += fmt::format("{} [{}],", h.key, h.unit);
   for (const auto& h : headline_quantities()) csv += fmt::format("{}_std [{}],", h.key, h.unit);
   csv.back() = '\n';
@@ -145,14 +151,14 @@ nlohmann::json run_lab_sweep(const LabConfig& config, const std::vector<Sweep>& 
     const nlohmann::json& values = r.contains("mean") ? r["mean"] : r;
     const nlohmann::json params = grid[k].to_json();
     for (const auto& sw : sweeps) csv += params[sw.path].dump() + ",";
-    std::string cells;
+    std::vector<std::string> cells;  // one per headline column, empty where the test has no such number
     const nlohmann::json* spread = r.contains("std") ? &r["std"] : nullptr;
     for (const nlohmann::json* table : {&values, spread})
       for (const auto& h : headline_quantities()) {
         const bool has = table && table->contains(h.key) && (*table)[h.key].is_number();
-        cells += (cells.empty() ? "" : ",") + (has ? fmt::format("{:.6g}", (*table)[h.key].get<double>()) : std::string());
+        cells.push_back(has ? fmt::format("{:.6g}", (*table)[h.key].get<double>()) : std::string());
       }
-    csv += cells + "\n";
+    csv += fmt::format("{}\n", fmt::join(cells, ","));
     rows.push_back({{"parameters", params}, {"result", r}, {"out", rk.out_dir ? rk.out_dir->string() : ""}});
   }
   nlohmann::json paths = nlohmann::json::array();

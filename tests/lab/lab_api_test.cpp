@@ -6,6 +6,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "pb/core/csv.hpp"
 #include "pb/dem/scenario_reader.hpp"
 #include "pb/lab/drop.hpp"
 #include "pb/lab/heap.hpp"
@@ -178,7 +179,14 @@ TEST(LabApi, SweepGridOverTwoPathsBeforeAnyRun) {
     EXPECT_NEAR(row["result"]["restitution"].get<double>(), e, 0.02 * e);
   }
   EXPECT_EQ(seen.size(), 6u);
-  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "drop_sweep.csv"));
+  // The CSV: every row as wide as the header, each value under its own column (the drop test
+  // has a restitution and no angle: the angle columns stay empty, not shifted away).
+  const CsvTable csv = CsvTable::read(dir / "out" / "drop_sweep.csv");
+  ASSERT_EQ(csv.rows(), 6u);
+  const int ce = csv.column("interactions[glass;*].restitution"), cr = csv.column("restitution", "1");
+  EXPECT_EQ(csv.text(0, csv.column("angle_of_repose_deg", "deg")), "");
+  for (std::size_t i = 0; i < csv.rows(); ++i) EXPECT_NEAR(csv.number(i, cr), csv.number(i, ce), 0.02 * csv.number(i, ce));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "drop_sweep_restitution.png"));
   // A bad path or an impossible value anywhere in the grid: one line naming it, no run.
   for (const std::string bad : {"'interactions[glass,*].restitution=0.4,1.5'", "'materials.glas.density=1,2'",
                                 "'material.glass.density=1'", "'interactions[glass,steal].friction=0.1'"}) {
