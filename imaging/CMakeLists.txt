@@ -13,13 +13,16 @@ add_library(pb_imaging STATIC
   src/pixel_bins.cpp
   src/mixing_indices.cpp
   src/image_analysis.cpp
-  src/bins3d.cpp)
+  src/bins3d.cpp
+  src/unmixing.cpp)
 target_include_directories(pb_imaging PUBLIC include PRIVATE src)
 target_link_libraries(pb_imaging PUBLIC pb_core Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE pb_warnings pb_plot ${OSMESA_LIBRARY})
-# Two findings of fuzz_image inside stb 2.27 itself (compiled into image_io.cpp), not ours to
-# patch: memcpy of zero bytes from null, and its JPEG Huffman decoder reading size[257] (one
-# past the table; the byte read lies inside the same struct). Tolerated in this file only.
+# Three findings of fuzz_image inside stb 2.27 itself (compiled into image_io.cpp), not ours to
+# patch: memcpy of zero bytes from null; its JPEG Huffman decoder reading size[257] (one past
+# the table; the byte read lies inside the same struct); and its JPEG bit reader shifting a
+# 32-bit buffer by 32 on a corrupt stream (garbage pixels, no memory touched). Tolerated in
+# this file only.
 if(PB_SANITIZE OR PB_FUZZ)
-  set_source_files_properties(src/image_io.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=nonnull-attribute,bounds")
+  set_source_files_properties(src/image_io.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=nonnull-attribute,bounds,shift")
 endif()

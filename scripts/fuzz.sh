@@ -5,7 +5,9 @@
 # a sanitizer report or an exception other than pb::Error stops it with the input saved as
 # build-fuzz/crash-*; add such an input to the corpus and a regression test.
 # `ci` instead of SECONDS: a fixed seed and a fixed number of runs per target (about 15 s
-# each on 2 cores), so CI repeats the same inputs.
+# each on 2 cores), without the comparison-operand dictionary (-use_cmp=0): that dictionary
+# holds the run's stack addresses, so with it the same seed mutated differently on every
+# machine and CI explored inputs no run here had seen.
 # Usage: bash scripts/fuzz.sh [SECONDS | ci]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,7 +27,7 @@ for target in mesh scenario image csv checkpoint; do
   if [ "$target" = checkpoint ]; then PB_FUZZ_WRITE_SEED="$corpus/valid.bin" build-fuzz/tests/fuzz/fuzz_checkpoint; fi
   if [ "$target" = image ]; then PB_FUZZ_WRITE_SEED="$corpus" build-fuzz/tests/fuzz/fuzz_image; fi
   if [ "$SECONDS_EACH" = ci ]; then
-    limit="-seed=1 -runs=${CI_RUNS[$target]}"
+    limit="-seed=1 -use_cmp=0 -runs=${CI_RUNS[$target]}"
     echo "fuzz: $target, ${CI_RUNS[$target]} runs from seed 1"
   else
     limit="-max_total_time=$SECONDS_EACH"

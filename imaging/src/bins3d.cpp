@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <limits>
 #include <numeric>
 
 #include "pb/core/error.hpp"
@@ -14,8 +13,6 @@
 
 namespace pb::imaging {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 using detail::number_or_null;
 
