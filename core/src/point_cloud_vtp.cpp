@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkDataSetAttributes.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkIntArray.h>
@@ -27,6 +28,18 @@ void add_field_strings(vtkPolyData* poly, const std::vector<std::pair<std::strin
     a->SetNumberOfValues(static_cast<vtkIdType>(values.size()));
     for (std::size_t i = 0; i < values.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), values[i]);
     poly->GetFieldData()->AddArray(a);
+  }
+}
+
+/// Named integer arrays of `count` values each, added to point or cell data.
+void add_int_arrays(vtkDataSetAttributes* data, const std::vector<std::pair<std::string, std::vector<int>>>& arrays,
+                    std::size_t count) {
+  for (const auto& [name, values] : arrays) {
+    vtkNew<vtkIntArray> a;
+    a->SetName(name.c_str());
+    a->SetNumberOfTuples(static_cast<vtkIdType>(count));
+    for (std::size_t i = 0; i < count; ++i) a->SetValue(static_cast<vtkIdType>(i), values.at(i));
+    data->AddArray(a);
   }
 }
 
@@ -63,13 +76,7 @@ void write_point_cloud_vtp(const std::filesystem::path& path, const PointCloud& 
     for (vtkIdType i = 0; i < n; ++i) a->SetValue(i, values[i]);
     poly->GetPointData()->AddArray(a);
   }
-  for (const auto& [name, values] : cloud.integers) {
-    vtkNew<vtkIntArray> a;
-    a->SetName(name.c_str());
-    a->SetNumberOfTuples(n);
-    for (vtkIdType i = 0; i < n; ++i) a->SetValue(i, values[i]);
-    poly->GetPointData()->AddArray(a);
-  }
+  add_int_arrays(poly->GetPointData(), cloud.integers, cloud.points.size());
   for (const auto& [name, values] : cloud.vectors) {
     vtkNew<vtkDoubleArray> a;
     a->SetName(name.c_str());
@@ -97,13 +104,7 @@ void write_surface_vtp(const std::filesystem::path& path, const Surface& surface
   vtkNew<vtkPolyData> poly;
   poly->SetPoints(points);
   poly->SetPolys(triangles);
-  for (const auto& [name, values] : surface.cell_integers) {
-    vtkNew<vtkIntArray> a;
-    a->SetName(name.c_str());
-    a->SetNumberOfTuples(static_cast<vtkIdType>(m.faces.size()));
-    for (std::size_t i = 0; i < m.faces.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), values.at(i));
-    poly->GetCellData()->AddArray(a);
-  }
+  add_int_arrays(poly->GetCellData(), surface.cell_integers, m.faces.size());
   add_field_strings(poly, surface.field_strings);
   write_poly_data(path, poly);
 }

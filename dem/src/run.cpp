@@ -12,6 +12,7 @@
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
 #include "pb/dem/snapshots.hpp"
+#include "pb/dem/wall_geometry.hpp"
 
 namespace pb::dem {
 namespace {
@@ -64,7 +65,7 @@ RunStats execute(Simulation& sim, const RunOptions& opt) {
   const auto& dir = opt.out_dir;
   SnapshotSeries snapshots(sim, dir, sc.output.every, opt.resume);
   snapshots.start();
-  if (!opt.resume) snapshots.write_walls();
+  if (!opt.resume || !std::filesystem::exists(dir / "walls.vtp")) snapshots.write_walls();
   // A checkpoint written at a snapshot's step comes after that snapshot.
   const double ck_every = sc.output.checkpoint_every;
   long next_ck = ck_every > 0 ? next_grid_index(sim.time(), sim.dt(), ck_every) : -1;
@@ -98,7 +99,7 @@ RunStats execute(Simulation& sim, const RunOptions& opt) {
   }
   if (sc.output.vtk) write_spheres_vtp(dir / "spheres_final.vtp", sim);
   sim.save_checkpoint(dir / "checkpoint.bin");
-  snapshots.write_walls();
+  if (walls_move(sc)) snapshots.write_walls();  // where the run left them
   write_summary(dir, sim);
   return sim.stats();
 }

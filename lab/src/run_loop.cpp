@@ -103,7 +103,7 @@ bool run_checked(Simulation& sim, double check_dt, double max_time, const RunCon
   auto last = start;
   const long steps0 = sim.stats().steps;
   const double t0 = sim.time(), fed0 = fed_fraction(sim);
-  auto next_on_grid = [&](double every) { return (std::floor(sim.time() / every + 0.5) + 1) * every; };
+  auto next_on_grid = [&](double every) { return dem::next_grid_index(sim.time(), sim.dt(), every) * every; };
   double next_check = next_on_grid(check_dt);
   double next_ck = ck.every > 0 ? next_on_grid(ck.every) : std::numeric_limits<double>::infinity();
   std::optional<dem::SnapshotSeries> snapshots;

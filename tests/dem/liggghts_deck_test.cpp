@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
 
 #include "dem_fixtures.hpp"
 #include "pb/core/error.hpp"
@@ -37,23 +36,6 @@ Scenario feed_scenario() {
   return s;
 }
 
-/// The values after `key` on the line of the deck that starts with `prefix`.
-std::vector<double> values(const std::string& deck, const std::string& prefix, const std::string& key) {
-  std::istringstream in(deck);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind(prefix, 0) != 0) continue;
-    const auto at = line.find(key);
-    if (at == std::string::npos) continue;
-    std::istringstream rest(line.substr(at + key.size()));
-    std::vector<double> out;
-    double v = 0;
-    while (rest >> v) out.push_back(v);
-    return out;
-  }
-  return {};
-}
-
 /// Total area of a binary STL (read by hand: a two-triangle wall is below the mesh reader's
 /// minimum for grains).
 double stl_area(const std::filesystem::path& p) {
@@ -80,16 +62,16 @@ TEST(LiggghtsDeck, SaysWhatTheScenarioSays) {
   const DeckReport r = write_liggghts_deck(s, dir / "deck");
   const std::string deck = pb::test::read_text(dir / "deck" / "in.liggghts");
   const double E = 2 * 1e7 * 1.25;  // E = 2G(1 + ν)
-  EXPECT_EQ(values(deck, "fix m1", "peratomtype"), (std::vector<double>{E, E}));
+  EXPECT_EQ(pb::test::numbers_after(deck, "fix m1", "peratomtype"), (std::vector<double>{E, E}));
   // wall–wall is unset: the defaults (no wall meets a wall).
-  EXPECT_EQ(values(deck, "fix m3", "peratomtypepair"), (std::vector<double>{2, 0.4, 0.6, 0.6, 0.5}));
-  EXPECT_EQ(values(deck, "fix m4", "peratomtypepair"), (std::vector<double>{2, 0.5, 0.3, 0.3, 0.5}));
-  EXPECT_NEAR(values(deck, "timestep", "timestep")[0], resolve_time_step(s), 1e-9 * r.dt);
+  EXPECT_EQ(pb::test::numbers_after(deck, "fix m3", "peratomtypepair"), (std::vector<double>{2, 0.4, 0.6, 0.6, 0.5}));
+  EXPECT_EQ(pb::test::numbers_after(deck, "fix m4", "peratomtypepair"), (std::vector<double>{2, 0.5, 0.3, 0.3, 0.5}));
+  EXPECT_NEAR(pb::test::numbers_after(deck, "timestep", "timestep")[0], resolve_time_step(s), 1e-9 * r.dt);
   EXPECT_EQ(r.steps, static_cast<long>(std::ceil(0.05 / r.dt - 1e-9)));
-  EXPECT_EQ(values(deck, "run", "run")[0], r.steps);
-  EXPECT_NEAR(values(deck, "fix pt0", "radius constant")[0], 0.5e-3, 1e-15);
-  EXPECT_EQ(values(deck, "fix ins0", "massrate")[0], 0.01);
-  EXPECT_EQ(values(deck, "fix ins0", " mass")[0], 2e-4);
+  EXPECT_EQ(pb::test::numbers_after(deck, "run", "run")[0], r.steps);
+  EXPECT_NEAR(pb::test::numbers_after(deck, "fix pt0", "radius constant")[0], 0.5e-3, 1e-15);
+  EXPECT_EQ(pb::test::numbers_after(deck, "fix ins0", "massrate")[0], 0.01);
+  EXPECT_EQ(pb::test::numbers_after(deck, "fix ins0", "mass")[0], 2e-4);
   EXPECT_TRUE(r.warnings.empty());
   EXPECT_EQ(deck.find("rolling_friction"), std::string::npos);
   // The floor plane as a mesh across the domain (just inside it), of the wall material.
@@ -108,7 +90,7 @@ TEST(LiggghtsDeck, MapsRollingFrictionWithAWarningAndRefusesJkr) {
   const std::string deck = pb::test::read_text(dir / "a" / "in.liggghts");
   EXPECT_NE(deck.find("# WARNING: rolling friction"), std::string::npos);
   // Doubled between particles (R* = R/2), as against a wall.
-  EXPECT_EQ(values(deck, "fix m5", "peratomtypepair"), (std::vector<double>{2, 0.2, 0, 0, 0}));
+  EXPECT_EQ(pb::test::numbers_after(deck, "fix m5", "peratomtypepair"), (std::vector<double>{2, 0.2, 0, 0, 0}));
   Interaction sticky{0.4, 0.5, 0.0, 0.05};
   s.materials.set_interaction(0, 0, sticky);
   try {

@@ -96,17 +96,6 @@ TEST(Exports, VtpParsesBackWithVtk) {
 }
 
 /// The numbers after `key` on the `fix` line of a LIGGGHTS snippet.
-std::vector<double> numbers_after(const std::string& text, const std::string& key, int count) {
-  const std::string fix = text.substr(text.find("\nfix ") + 1);
-  const auto at = fix.find(" " + key + " ");
-  std::vector<double> out;
-  if (at == std::string::npos) return out;
-  std::stringstream ss(fix.substr(at + key.size() + 2));
-  double v = 0;
-  while (static_cast<int>(out.size()) < count && ss >> v) out.push_back(v);
-  return out;
-}
-
 TEST(Exports, LiggghtsTemplateCarriesTheExactMassAndInertia) {
   pb::test::TempDir dir;
   const auto s = some_spheres();
@@ -115,15 +104,15 @@ TEST(Exports, LiggghtsTemplateCarriesTheExactMassAndInertia) {
   const auto c = centred_clump(s);
   EXPECT_NE(in.find("particletemplate/multisphere"), std::string::npos);
   EXPECT_NE(in.find("spheres file c.liggghts.txt"), std::string::npos);
-  EXPECT_EQ(numbers_after(in, "nspheres", 1), std::vector<double>{3});
-  const auto mass = numbers_after(in, "mass", 1);
+  EXPECT_EQ(pb::test::numbers_after(in, "fix ", "nspheres", 1), std::vector<double>{3});
+  const auto mass = pb::test::numbers_after(in, "fix ", "mass", 1);
   ASSERT_EQ(mass.size(), 1u);
   EXPECT_NEAR(mass[0], 2500.0 * c.union_properties.volume, 1e-8 * mass[0]);
   // The union's volume, not the sum of the spheres' (they overlap).
   double sum = 0;
   for (const auto& sp : s) sum += 4.0 / 3.0 * M_PI * std::pow(sp.radius, 3);
   EXPECT_LT(c.union_properties.volume, 0.99 * sum);
-  const auto I = numbers_after(in, "inertia_tensor", 6);
+  const auto I = pb::test::numbers_after(in, "fix ", "inertia_tensor", 6);
   ASSERT_EQ(I.size(), 6u);
   const Eigen::Matrix3d J = 2500.0 * c.union_properties.inertia;
   const double want[6] = {J(0, 0), J(0, 1), J(0, 2), J(1, 1), J(1, 2), J(2, 2)};
