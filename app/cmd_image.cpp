@@ -54,7 +54,8 @@ void add_image_command(CLI::App& app, Action& action) {
 
   struct Args {
     std::string image, colours, background, roi, mask, spheres, render_info, particle_mm, grid, out;
-    double px_per_mm = 0, bin_mm = 10, min_fill = 0.5, tolerance = 25;
+    std::string classify = "unmix";
+    double px_per_mm = 0, bin_mm = 10, min_fill = 0.5, tolerance = 25, mix_gamma = 2.0;
     int draws = 100;
     std::uint64_t seed = 1;
   };
@@ -69,7 +70,18 @@ void add_image_command(CLI::App& app, Action& action) {
   an->add_option("--min-fill", a->min_fill, "Least powder-pixel fraction of a used bin")->capture_default_str();
   an->add_option("--colours", a->colours, "Reference colours NAME=#rrggbb|name,… (default: from <image>.render.json)");
   an->add_option("--background", a->background, "Background (non-powder) colour (default: render's, else #000000)");
-  an->add_option("--tolerance", a->tolerance, "Largest CIE76 ΔE*ab to the nearest reference colour; beyond: unclassified")
+  an->add_option("--classify", a->classify,
+                 "unmix: a pixel is split into the fractions of the reference colours it mixes (grain edges in "
+                 "blurred, chroma-subsampled photos); nearest: the whole pixel is the nearest reference colour")
+      ->check(CLI::IsMember({"unmix", "nearest"}))
+      ->capture_default_str();
+  an->add_option("--mix-gamma", a->mix_gamma,
+                 "unmix: colours mix as (sRGB/255)^G; 2 for camera photos (lens blur in linear light, then JPEG), "
+                 "1 for images blurred or scaled by an image editor")
+      ->check(CLI::Range(0.2, 5.0))
+      ->capture_default_str();
+  an->add_option("--tolerance", a->tolerance,
+                 "Largest CIE76 ΔE*ab to the nearest reference colour (unmix: to the fitted mix); beyond: unclassified")
       ->capture_default_str();
   an->add_option("--roi", a->roi, "Region of interest in pixels: x0,y0;x1,y1 (rectangle) or a polygon x,y;x,y;x,y;…");
   an->add_option("--mask", a->mask, "Mask image of the same size; black pixels are not powder");
@@ -97,6 +109,8 @@ void add_image_command(CLI::App& app, Action& action) {
                                                      : info.background.value_or(Rgb{0, 0, 0});
       require(a->tolerance > 0 && std::isfinite(a->tolerance), "--tolerance: must be a positive ΔE");
       o.classify.tolerance = a->tolerance;
+      o.classify.method = parse_classification(a->classify, "--classify");
+      o.classify.mix_gamma = a->mix_gamma;
       if (!a->roi.empty()) o.classify.roi = parse_roi(a->roi);
       if (!a->mask.empty()) o.classify.mask = read_image(a->mask);
       o.bins.px_per_mm = a->px_per_mm > 0 ? a->px_per_mm : info.px_per_mm;

@@ -82,8 +82,12 @@ std::vector<PaletteEntry> parse_palette(const std::string& text, const std::stri
   return out;
 }
 
-std::array<double, 3> srgb_to_lab(Rgb c) {
-  const double r = srgb_to_linear(c.r), g = srgb_to_linear(c.g), b = srgb_to_linear(c.b);
+std::array<double, 3> linear_rgb(Rgb c) { return {srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b)}; }
+
+std::array<double, 3> srgb_to_lab(Rgb c) { return linear_to_lab(linear_rgb(c)); }
+
+std::array<double, 3> linear_to_lab(const std::array<double, 3>& rgb) {
+  const auto [r, g, b] = rgb;
   // sRGB → XYZ (D65), normalised by the white point.
   const double x = (0.4124564 * r + 0.3575761 * g + 0.1804375 * b) / 0.95047;
   const double y = 0.2126729 * r + 0.7151522 * g + 0.0721750 * b;

@@ -92,8 +92,8 @@ ImageAnalysis analyse_image(const Image& image, const ImageAnalysisOptions& o) {
 
   std::mt19937_64 rng(o.seed);
   nlohmann::json materials = nlohmann::json::object();
-  long classified_total = 0;
-  std::vector<long> material_total(nmat, 0);
+  double classified_total = 0;
+  std::vector<double> material_total(nmat, 0.0);
   for (int k : used) {
     classified_total += a.grid.bins[k].classified;
     for (std::size_t i = 0; i < nmat; ++i) material_total[i] += a.grid.bins[k].counts[i];
@@ -105,11 +105,11 @@ ImageAnalysis analyse_image(const Image& image, const ImageAnalysisOptions& o) {
     std::vector<double> c;
     for (int k : used) {
       const auto& b = a.grid.bins[k];
-      c.push_back(double(b.counts[i]) / b.classified);  // Eq. 3.33
+      c.push_back(b.counts[i] / b.classified);  // Eq. 3.33
     }
     const Spread s = spread(c);
-    const double p = double(material_total[i]) / classified_total;
-    nlohmann::json e = {{"colour", to_hex(mats[i].colour)}, {"pixels", a.map.material_pixels[i]},
+    const double p = material_total[i] / classified_total;
+    nlohmann::json e = {{"colour", to_hex(mats[i].colour)}, {"pixels", a.map.material_pixels[i]}, {"area_px", a.map.material_area[i]},
                         {"P", p}, {"mean", s.mean}, {"std", s.std}, {"cov", number_or_null(s.cov)}, {"bins", c}};
     const double cov_r = have_n ? random_mixture_cov(p, n_used, o.draws, rng) : kNaN;
     e["cov_r"] = number_or_null(cov_r);
@@ -137,7 +137,9 @@ ImageAnalysis analyse_image(const Image& image, const ImageAnalysisOptions& o) {
   r["rows"] = a.grid.rows;
   r["cols"] = a.grid.cols;
   r["min_fill"] = o.bins.min_fill;
-  r["classification"] = {{"tolerance_delta_e", o.classify.tolerance},
+  r["classification"] = {{"method", to_string(o.classify.method)},
+                         {"mix_gamma", o.classify.mix_gamma},
+                         {"tolerance_delta_e", o.classify.tolerance},
                          {"background", to_hex(o.classify.background)},
                          {"background_pixels", a.map.background_pixels},
                          {"unclassified_pixels", a.map.unclassified_pixels},
@@ -156,7 +158,7 @@ ImageAnalysis analyse_image(const Image& image, const ImageAnalysisOptions& o) {
   r["random_draws"] = o.draws;
   r["seed"] = o.seed;
   r["materials"] = materials;
-  r["units"] = {{"bin_coordinates", "px"}, {"px_per_mm", "1/mm"}, {"concentrations", "1 (pixel fractions)"},
+  r["units"] = {{"bin_coordinates", "px"}, {"px_per_mm", "1/mm"}, {"concentrations", "1 (pixel area fractions)"}, {"area_px", "px^2"},
                 {"fill", "1"}};
   return a;
 }
@@ -178,7 +180,7 @@ plot::Map concentration_map(const PixelBinGrid& g, std::size_t m, const std::str
   map.x0 = 0, map.x1 = (X1 - X0) * per, map.y0 = 0, map.y1 = (Y1 - Y0) * per;
   map.z.assign(g.cols, std::vector<double>(g.rows, std::numeric_limits<double>::quiet_NaN()));
   for (const auto& b : g.bins)
-    if (b.used && b.classified > 0) map.z[b.col][g.rows - 1 - b.row] = double(b.counts[m]) / b.classified;
+    if (b.used && b.classified > 0) map.z[b.col][g.rows - 1 - b.row] = b.counts[m] / b.classified;
   const double aspect = map.y1 > 0 ? map.x1 / map.y1 : 1.0;
   map.width = 900;
   map.height = static_cast<int>(std::clamp(900 / std::max(aspect, 1e-3) * 0.75 + 150, 300.0, 900.0));
@@ -197,17 +199,17 @@ void write_image_analysis(const std::filesystem::path& json_path, const ImageAna
   write_png(dir / (stem + "_indexed.png"), indexed_image(a.map, o.classify));
 
   std::ostringstream csv;
-  csv << "bin,row,col,x0,y0,x1,y1,fill,used,particles";
-  for (const auto& m : mats) csv << ",pixels_" << m.name;
+  csv << "bin,row,col,x0 [px],y0 [px],x1 [px],y1 [px],fill,used,particles";
+  for (const auto& m : mats) csv << ",area_" << m.name << " [px^2]";
   for (const auto& m : mats) csv << ",C_" << m.name;
   csv << "\n";
   for (std::size_t k = 0; k < a.grid.bins.size(); ++k) {
     const auto& b = a.grid.bins[k];
-    const long total = b.classified;
+    const double total = b.classified;
     csv << fmt::format("{},{},{},{:.2f},{:.2f},{:.2f},{:.2f},{:.4f},{},{}", k, b.row, b.col, b.x0, b.y0, b.x1, b.y1,
                        b.fill, b.used ? 1 : 0, std::isfinite(a.particles_per_bin[k]) ? fmt::format("{:.1f}", a.particles_per_bin[k]) : "");
-    for (long n : b.counts) csv << "," << n;
-    for (long n : b.counts) csv << "," << (total > 0 ? fmt::format("{:.6f}", double(n) / total) : "");
+    for (double n : b.counts) csv << "," << fmt::format("{:.2f}", n);
+    for (double n : b.counts) csv << "," << (total > 0 ? fmt::format("{:.6f}", n / total) : "");
     csv << "\n";
   }
   write_file_atomic(dir / (stem + "_bins.csv"), csv.str());

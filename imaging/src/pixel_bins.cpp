@@ -6,8 +6,10 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 
 #include "pb/core/error.hpp"
+#include "pb/imaging/unmixing.hpp"
 
 namespace pb::imaging {
 namespace {
@@ -28,6 +30,8 @@ bool inside_polygon(const std::vector<Eigen::Vector2d>& poly, double x, double y
 ClassMap classify_pixels(const Image& image, const ClassifyOptions& o) {
   require(!o.materials.empty(), "image analyse: no material colours given (--colours)");
   require(o.materials.size() < 127, "image analyse: too many materials");
+  require(o.method == Classification::nearest || o.materials.size() <= 15,
+          "image analyse: --classify unmix takes at most 15 materials (use --classify nearest)");
   if (o.mask)
     require(o.mask->width == image.width && o.mask->height == image.height,
             fmt::format("--mask: the mask is {}×{} px but the image is {}×{} px", o.mask->width, o.mask->height,
@@ -36,11 +40,41 @@ ClassMap classify_pixels(const Image& image, const ClassifyOptions& o) {
   for (const auto& m : o.materials) refs.push_back(srgb_to_lab(m.colour));
   const auto bg = srgb_to_lab(o.background);
 
-  // Each distinct colour is classified once: a lazily filled table over all 2^24 colours.
-  std::vector<std::int8_t> lut(1u << 24, std::numeric_limits<std::int8_t>::min());
-  auto classify = [&](Rgb c) -> std::int16_t {
-    std::int8_t& slot = lut[(std::uint32_t(c.r) << 16) | (std::uint32_t(c.g) << 8) | c.b];
-    if (slot == std::numeric_limits<std::int8_t>::min()) {
+  ClassMap map;
+  map.width = image.width;
+  map.height = image.height;
+  map.materials = static_cast<int>(o.materials.size());
+  const std::size_t npx = static_cast<std::size_t>(image.width) * image.height;
+  map.label.resize(npx);
+  map.material_pixels.assign(o.materials.size(), 0);
+  map.material_area.assign(o.materials.size(), 0.0);
+  const bool unmix = o.method == Classification::unmix;
+  if (unmix) map.mix_of.assign(npx, -1);
+
+  // Each distinct colour is classified once: a lazily filled table over all 2^24 colours
+  // (unmix: an index into the table of distinct colours' fractions).
+  std::vector<std::int32_t> lut(1u << 24, -1);
+  std::vector<std::int16_t> labels;
+  std::optional<Unmixer> unmixer;
+  if (unmix) {
+    std::vector<Rgb> refs_rgb{o.background};
+    for (const auto& m : o.materials) refs_rgb.push_back(m.colour);
+    unmixer.emplace(refs_rgb, o.mix_gamma);
+  }
+  auto classify = [&](Rgb c) -> std::int32_t {
+    std::int32_t& slot = lut[(std::uint32_t(c.r) << 16) | (std::uint32_t(c.g) << 8) | c.b];
+    if (slot >= 0) return slot;
+    slot = static_cast<std::int32_t>(labels.size());
+    if (unmix) {
+      const Unmixed u = unmixer->unmix(c);
+      int best = 0;
+      for (std::size_t j = 1; j < u.fraction.size(); ++j)
+        if (u.fraction[j] > u.fraction[best]) best = static_cast<int>(j);
+      const bool ok = u.delta_e <= o.tolerance;
+      labels.push_back(static_cast<std::int16_t>(!ok ? kUnclassified : best == 0 ? kBackground : best - 1));
+      for (std::size_t k = 1; k < u.fraction.size(); ++k)
+        map.mixes.push_back(ok ? static_cast<float>(u.fraction[k]) : 0.0f);
+    } else {
       const auto lab = srgb_to_lab(c);
       int best = kBackground;
       double best_d = delta_e(lab, bg);
@@ -48,30 +82,32 @@ ClassMap classify_pixels(const Image& image, const ClassifyOptions& o) {
         const double d = delta_e(lab, refs[k]);
         if (d < best_d) best_d = d, best = static_cast<int>(k);
       }
-      slot = static_cast<std::int8_t>(best_d <= o.tolerance ? best : kUnclassified);
+      labels.push_back(static_cast<std::int16_t>(best_d <= o.tolerance ? best : kUnclassified));
     }
     return slot;
   };
 
-  ClassMap map;
-  map.width = image.width;
-  map.height = image.height;
-  map.label.resize(static_cast<std::size_t>(image.width) * image.height);
-  map.material_pixels.assign(o.materials.size(), 0);
+  const std::size_t nmat = o.materials.size();
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * image.width + x;
       std::int16_t l;
       if (!o.roi.empty() && !inside_polygon(o.roi, x + 0.5, y + 0.5))
         l = kOutside;
       else if (o.mask && o.mask->at(x, y) == Rgb{0, 0, 0})
         l = kBackground;
-      else
-        l = classify(image.at(x, y));
-      map.label[static_cast<std::size_t>(y) * image.width + x] = l;
+      else {
+        const std::int32_t k = classify(image.at(x, y));
+        l = labels[k];
+        if (unmix) map.mix_of[i] = k;
+      }
+      map.label[i] = l;
       if (l >= 0) ++map.material_pixels[l];
       else if (l == kBackground) ++map.background_pixels;
       else if (l == kUnclassified) ++map.unclassified_pixels;
       else ++map.outside_pixels;
+      if (l != kOutside)
+        for (std::size_t m = 0; m < nmat; ++m) map.material_area[m] += map.area(i, static_cast<int>(m));
     }
   return map;
 }
@@ -89,6 +125,14 @@ Image indexed_image(const ClassMap& map, const ClassifyOptions& o) {
   return img;
 }
 
+Classification parse_classification(const std::string& text, const std::string& what) {
+  if (text == "nearest") return Classification::nearest;
+  if (text == "unmix") return Classification::unmix;
+  throw Error(fmt::format("{}: '{}' is not nearest or unmix", what, text));
+}
+
+const char* to_string(Classification c) { return c == Classification::unmix ? "unmix" : "nearest"; }
+
 std::array<int, 2> parse_grid(const std::string& text, const std::string& what) {
   int r = 0, c = 0;
   char x = 0, extra = 0;
@@ -98,9 +142,9 @@ std::array<int, 2> parse_grid(const std::string& text, const std::string& what) 
 }
 
 PixelBinGrid count_pixel_bins(const ClassMap& map, const BinOptions& o) {
-  const long powder_total = std::accumulate(map.material_pixels.begin(), map.material_pixels.end(), 0L) +
-                            map.unclassified_pixels;
-  if (powder_total == 0)
+  const double powder_total = std::accumulate(map.material_area.begin(), map.material_area.end(), 0.0) +
+                              map.unclassified_pixels;
+  if (powder_total <= 0)
     throw Error("image analyse: no powder pixels (every pixel is background or outside the ROI; check --colours, "
                 "--background and --tolerance)");
   // Extent: the ROI's (non-outside pixels') bounding box, or the powder pixels' for a grid.
@@ -141,7 +185,7 @@ PixelBinGrid count_pixel_bins(const ClassMap& map, const BinOptions& o) {
     g.layout = fmt::format("square {} mm", o.bin_mm);
   }
   require(o.min_fill >= 0 && o.min_fill <= 1, "--min-fill: must be between 0 and 1");
-  const std::size_t nmat = map.material_pixels.size();
+  const std::size_t nmat = map.material_area.size();
   g.bins.resize(static_cast<std::size_t>(g.rows) * g.cols);
   for (int r = 0; r < g.rows; ++r)
     for (int c = 0; c < g.cols; ++c) {
@@ -156,15 +200,28 @@ PixelBinGrid count_pixel_bins(const ClassMap& map, const BinOptions& o) {
   for (int y = box[1]; y < box[3]; ++y) {
     const int r = std::min(g.rows - 1, static_cast<int>((y + 0.5 - box[1]) / bh));
     for (int x = box[0]; x < box[2]; ++x) {
-      const auto l = map.label[static_cast<std::size_t>(y) * map.width + x];
-      if (l == kOutside || l == kBackground) continue;
+      const std::size_t i = static_cast<std::size_t>(y) * map.width + x;
+      const auto l = map.label[i];
+      if (l == kOutside || (l == kBackground && !map.unmixed())) continue;
       const int c = std::min(g.cols - 1, static_cast<int>((x + 0.5 - box[0]) / bw));
       auto& b = g.bins[static_cast<std::size_t>(r) * g.cols + c];
-      ++b.powder;
-      if (l >= 0) ++b.counts[l], ++b.classified;
+      if (l == kUnclassified) {
+        b.powder += 1;
+        continue;
+      }
+      for (std::size_t m = 0; m < nmat; ++m) {
+        const double a = map.area(i, static_cast<int>(m));
+        b.counts[m] += a;
+        b.classified += a;
+        b.powder += a;
+      }
     }
   }
   for (auto& b : g.bins) {
+    // Unmixed fractions may dip below 0 by compression error; a material absent from a bin
+    // then sums to a hair below 0.
+    for (double& n : b.counts) n = std::max(n, 0.0);
+    b.classified = std::accumulate(b.counts.begin(), b.counts.end(), 0.0);
     b.fill = b.powder / b.nominal_area;
     if (b.fill < o.min_fill)
       b.dropped = fmt::format("powder fraction {:.3f} below --min-fill {}", b.fill, o.min_fill);

@@ -31,6 +31,12 @@ std::vector<PaletteEntry> parse_palette(const std::string& text, const std::stri
 /// CIE L*a*b* (D65) of an sRGB colour.
 std::array<double, 3> srgb_to_lab(Rgb c);
 
+/// Linear-light RGB in [0, 1] of an sRGB colour (IEC 61966-2-1 decoding).
+std::array<double, 3> linear_rgb(Rgb c);
+
+/// CIE L*a*b* (D65) of a linear-light RGB colour.
+std::array<double, 3> linear_to_lab(const std::array<double, 3>& rgb);
+
 /// CIE76 colour difference ΔE*ab.
 double delta_e(const std::array<double, 3>& a, const std::array<double, 3>& b);
 
