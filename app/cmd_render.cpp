@@ -68,17 +68,7 @@ void add_render_command(CLI::App& app, Action& action) {
           log::warn("render: --colours names '{}', which is not a material of {}", c.name, a->spheres);
       const RenderResult r = render_spheres(table, o);
       write_png(a->out, r.image);
-      nlohmann::json info = {{"source", a->spheres},
-                             {"mode", a->mode},
-                             {"background", to_hex(o.background)},
-                             {"spheres_drawn", r.spheres_drawn},
-                             {"gl_seconds", r.gl_seconds},
-                             {"mapping", to_json(r.mapping)}};
-      nlohmann::json colours = nlohmann::json::object();
-      for (const auto& c : r.colours) colours[c.name] = to_hex(c.colour);
-      info["colours"] = colours;
-      info["units"] = {{"lengths", "m"}, {"gl_seconds", "s"}, {"px_per_m", "1/m"}};
-      write_file_atomic(render_info_path(a->out), info.dump(2) + "\n");
+      write_file_atomic(render_info_path(a->out), render_info_json(r, o, a->spheres).dump(2) + "\n");
       const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       log::info("render: {} spheres → {} ({}×{} px, {:.3g} px/mm) in {:.2f} s (GL {:.2f} s)", r.spheres_drawn, a->out,
                 r.image.width, r.image.height, r.mapping.px_per_m * 1e-3, total, r.gl_seconds);

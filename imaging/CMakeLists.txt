@@ -14,7 +14,8 @@ add_library(pb_imaging STATIC
   src/mixing_indices.cpp
   src/image_analysis.cpp
   src/bins3d.cpp
-  src/unmixing.cpp)
+  src/unmixing.cpp
+  src/segregation.cpp)
 target_include_directories(pb_imaging PUBLIC include PRIVATE src)
 target_link_libraries(pb_imaging PUBLIC pb_core Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE pb_warnings pb_plot ${OSMESA_LIBRARY})

@@ -18,6 +18,7 @@ add_library(pb_lab STATIC
   src/discharge.cpp
   src/vibrate.cpp
   src/lab_tests.cpp
-  src/measure_file.cpp)
+  src/measure_file.cpp
+  src/segregation_setup.cpp)
 target_include_directories(pb_lab PUBLIC include PRIVATE src)
-target_link_libraries(pb_lab PUBLIC pb_dem pb_core nlohmann_json::nlohmann_json PRIVATE pb_warnings pb_plot OpenMP::OpenMP_CXX)
+target_link_libraries(pb_lab PUBLIC pb_dem pb_imaging pb_core nlohmann_json::nlohmann_json PRIVATE pb_warnings pb_plot OpenMP::OpenMP_CXX)

@@ -41,7 +41,8 @@ add_executable(pb_imaging_tests
   imaging/bins3d_test.cpp
   imaging/render_test.cpp
   imaging/plot_test.cpp
-  imaging/photo_robustness_test.cpp)
+  imaging/photo_robustness_test.cpp
+  imaging/segregation_test.cpp)
 target_include_directories(pb_imaging_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pb_imaging_tests PRIVATE pb_imaging pb_plot pb_core GTest::gtest_main pb_warnings fmt::fmt)
 add_dependencies(pb_imaging_tests powderbench)

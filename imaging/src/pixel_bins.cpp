@@ -222,6 +222,7 @@ PixelBinGrid count_pixel_bins(const ClassMap& map, const BinOptions& o) {
     // then sums to a hair below 0.
     for (double& n : b.counts) n = std::max(n, 0.0);
     b.classified = std::accumulate(b.counts.begin(), b.counts.end(), 0.0);
+    b.powder = std::max(b.powder, 0.0);  // unmixed background pixels may sum to −1e-17
     b.fill = b.powder / b.nominal_area;
     if (b.fill < o.min_fill)
       b.dropped = fmt::format("powder fraction {:.3f} below --min-fill {}", b.fill, o.min_fill);

@@ -231,3 +231,21 @@ RenderResult render_spheres(const SphereTable& table, const RenderOptions& o) {
 }
 
 }  // namespace pb::imaging
+
+namespace pb::imaging {
+
+nlohmann::json render_info_json(const RenderResult& r, const RenderOptions& o, const std::string& source) {
+  nlohmann::json info = {{"source", source},
+                         {"mode", o.mode == RenderMode::shaded ? "shaded" : "id"},
+                         {"background", to_hex(o.background)},
+                         {"spheres_drawn", r.spheres_drawn},
+                         {"gl_seconds", r.gl_seconds},
+                         {"mapping", to_json(r.mapping)}};
+  nlohmann::json colours = nlohmann::json::object();
+  for (const auto& c : r.colours) colours[c.name] = to_hex(c.colour);
+  info["colours"] = colours;
+  info["units"] = {{"lengths", "m"}, {"gl_seconds", "s"}, {"px_per_m", "1/m"}};
+  return info;
+}
+
+}  // namespace pb::imaging

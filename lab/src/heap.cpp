@@ -13,12 +13,13 @@
 #include "pb/core/mesh_file.hpp"
 #include "pb/dem/scenario_reader.hpp"
 #include "pb/lab/outlet_counter.hpp"
+#include "segregation_setup.hpp"
 
 namespace pb::lab {
 
 HeapSetup read_heap_setup(const ConfigNode& c, const Scenario& s) {
   c.allow({"box", "funnel", "feed", "feed_height", "feed_region", "scale", "settle", "max_time", "column_width",
-           "check_every", "outlet_bin"});
+           "check_every", "outlet_bin", "segregation"});
   HeapSetup h;
   h.funnel_on = !c.is_false("funnel");
   const ConfigNode box = c.sub("box");
@@ -38,6 +39,7 @@ HeapSetup read_heap_setup(const ConfigNode& c, const Scenario& s) {
     c.fail("feed_region", "is required with funnel: false");
   }
   h.scale = c.positive("scale", 1.0);
+  if (c.has("segregation")) h.segregation = read_segregation(c.sub("segregation"), s);
   h.settle = read_settle(c);
   h.max_time = c.positive("max_time", h.max_time);
   h.check_every = c.positive("check_every", h.check_every);
@@ -125,6 +127,24 @@ void write_heap_files(const std::filesystem::path& dir, const Simulation& sim, c
   plot_heap(dir, r);
 }
 
+/// The box interior from the floor to a diameter above the heap's top (the funnel's
+/// particles above are left out), into out_dir/segregation.
+nlohmann::json analyse_heap_segregation(const Simulation& sim, const HeapSetup& h, const HeapResult& r,
+                                        const RunControl& rc) {
+  const double d = largest_element_diameter(sim.scenario());
+  double top = r.angle.height + d;
+  if (!std::isfinite(top) || top <= d) {
+    top = 0;
+    const auto& e = sim.elements();
+    for (std::size_t k = 0; k < e.size(); ++k) top = std::max(top, e.x[k].z() + e.r[k]);
+  }
+  const Eigen::AlignedBox3d region(Eigen::Vector3d::Zero(),
+                                   Eigen::Vector3d(h.box.width, h.box.depth, std::min(top, h.box.height)));
+  std::optional<std::filesystem::path> dir;
+  if (rc.out_dir) dir = *rc.out_dir / "segregation";
+  return analyse_state(sim, *h.segregation, region, dir);
+}
+
 }  // namespace
 
 HeapResult run_heap(const Scenario& scenario, const HeapSetup& h, const RunControl& rc) {
@@ -172,6 +192,7 @@ HeapResult run_heap(const Scenario& scenario, const HeapSetup& h, const RunContr
   if (t_empty >= 0) r.funnel_empty = t_empty;
   if (r.first_out && r.funnel_empty) r.discharge_time = *r.funnel_empty - *r.first_out;
   r.run = run_summary(sim);
+  if (h.segregation) r.segregation = analyse_heap_segregation(sim, h, r, rc);
   if (rc.out_dir) write_heap_files(*rc.out_dir, sim, h, r);
   log::info("heap: angle of repose {:.2f}° (fit {:.2f}°), height {:.1f} mm, mass {:.2f} g, bulk density {:.0f} kg/m³",
             r.angle.angle_deg, r.angle.fit_angle_deg, r.angle.height * 1e3, r.heap_mass * 1e3, r.bulk_density);
@@ -185,7 +206,7 @@ nlohmann::json to_json(const HeapResult& r) {
     outlet["mass"] = r.outlet.mass;
     outlet["mass_fraction"] = r.outlet.fraction;
   }
-  return {{"test", "heap"},
+  nlohmann::json j = {{"test", "heap"},
           {"seed", r.seed},
           {"scale", r.scale},
           {"settled", r.settled},
@@ -209,6 +230,8 @@ nlohmann::json to_json(const HeapResult& r) {
           {"funnel", funnel_json(r.funnel)},
           {"run", to_json(r.run)},
           {"units", {{"angles", "deg"}, {"lengths", "m"}, {"mass", "kg"}, {"density", "kg/m^3"}, {"time", "s"}}}};
+  if (!r.segregation.is_null()) j["segregation"] = r.segregation;
+  return j;
 }
 
 }  // namespace pb::lab

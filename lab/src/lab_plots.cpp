@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include "pb/core/plot.hpp"
@@ -178,6 +179,53 @@ void plot_replicates(const std::filesystem::path& dir, const std::string& kind, 
   }
   if (f.series.empty()) return;
   plot::write_png(dir / fmt::format("{}_replicates.png", kind), f);
+}
+
+void plot_segregation_vs_time(const std::filesystem::path& dir, const nlohmann::json& series) {
+  const auto& times = series.at("time");
+  const auto& states = series.at("states");
+  if (states.empty()) return;
+  plot::Figure f;
+  f.title = "Segregation during vibration: CoV per material";
+  f.x_label = "time [s]";
+  f.y_label = "CoV [-]";
+  // (part, how to reach a material's CoV in a state, line style)
+  struct Part {
+    const char* label;
+    plot::Series::Style style;
+    std::function<const nlohmann::json*(const nlohmann::json&, const std::string&)> cov;
+  };
+  auto at = [](const nlohmann::json& j, std::initializer_list<const char*> path) -> const nlohmann::json* {
+    const nlohmann::json* p = &j;
+    for (const char* k : path) {
+      if (!p->is_object() || !p->contains(k)) return nullptr;
+      p = &(*p)[k];
+    }
+    return p->is_number() ? p : nullptr;
+  };
+  const std::vector<Part> parts = {
+      {"front view", plot::Series::Style::line,
+       [&](const nlohmann::json& s, const std::string& m) {
+         return s.contains("front_view") ? at(s["front_view"]["materials"], {m.c_str(), "cov"}) : nullptr;
+       }},
+      {"front layer", plot::Series::Style::dashed,
+       [&](const nlohmann::json& s, const std::string& m) { return at(s["front_layer"]["materials"], {m.c_str(), "number", "cov"}); }},
+      {"whole heap", plot::Series::Style::points,
+       [&](const nlohmann::json& s, const std::string& m) { return at(s["whole"]["materials"], {m.c_str(), "number", "cov"}); }}};
+  int colour = 2;
+  for (const auto& [name, unused] : states.front().at("whole").at("materials").items()) {
+    for (const auto& part : parts) {
+      plot::Series line;
+      line.style = part.style;
+      line.colour = colour;
+      line.label = fmt::format("{} {}", name, part.label);
+      for (std::size_t k = 0; k < states.size(); ++k)
+        if (const auto* v = part.cov(states[k], name)) line.x.push_back(times[k].get<double>()), line.y.push_back(v->get<double>());
+      if (!line.x.empty()) f.series.push_back(line);
+    }
+    colour = colour % 7 + 2;
+  }
+  if (!f.series.empty()) plot::write_png(dir / "cov_vs_time.png", f);
 }
 
 }  // namespace pb::lab

@@ -35,4 +35,8 @@ void plot_sweep(const std::filesystem::path& dir, const std::string& kind, const
 /// mean ± std in the legend.
 void plot_replicates(const std::filesystem::path& dir, const std::string& kind, const nlohmann::json& summary);
 
+/// <dir>/cov_vs_time.png: per material the CoV of the front view, the front layer and the
+/// whole heap (by number) against time, from vibrate's {time, states}.
+void plot_segregation_vs_time(const std::filesystem::path& dir, const nlohmann::json& series);
+
 }  // namespace pb::lab

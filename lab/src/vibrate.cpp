@@ -6,6 +6,8 @@
 #include <algorithm>
 
 #include "lab_common.hpp"
+#include "lab_plots.hpp"
+#include "segregation_setup.hpp"
 #include "pb/core/log.hpp"
 #include "pb/dem/scenario_reader.hpp"
 #include "pb/dem/state_tables.hpp"
@@ -13,7 +15,7 @@
 namespace pb::lab {
 
 VibrateSetup read_vibrate_setup(const ConfigNode& c, const Scenario& s) {
-  c.allow({"from", "box", "amplitude", "frequency", "axis", "duration", "snapshots", "scale", "check_every"});
+  c.allow({"from", "box", "amplitude", "frequency", "axis", "duration", "snapshots", "scale", "check_every", "segregation"});
   VibrateSetup v;
   const ConfigNode bc = c.sub("box");
   v.box = read_box(bc);
@@ -32,6 +34,7 @@ VibrateSetup read_vibrate_setup(const ConfigNode& c, const Scenario& s) {
   if (v.snapshots.empty())
     for (int k = 1; k <= 4; ++k) v.snapshots.push_back(v.duration * k / 4);
   std::sort(v.snapshots.begin(), v.snapshots.end());
+  if (c.has("segregation")) v.segregation = read_segregation(c.sub("segregation"), s);
   for (double t : v.snapshots)
     if (!(t > 0 && t <= v.duration)) c.fail("snapshots", fmt::format("time {} is not in (0, duration]", t));
   return v;
@@ -54,9 +57,24 @@ VibrateResult run_vibrate(const Scenario& scenario, const VibrateSetup& v, const
   r.motion = v.motion;
   r.from_file = v.from_file;
   std::size_t next = 0;
+  if (v.segregation) r.segregation = {{"time", nlohmann::json::array()}, {"states", nlohmann::json::array()}};
+  auto analyse = [&] {  // the box where the vibration has it now, up to the bed's top
+    if (!v.segregation) return;
+    const Eigen::Vector3d shift = v.motion.displacement(sim.time());
+    double top = 0;
+    const auto& e = sim.elements();
+    for (std::size_t k = 0; k < e.size(); ++k) top = std::max(top, e.x[k].z() + e.r[k] - shift.z());
+    const Eigen::AlignedBox3d region(shift, shift + Eigen::Vector3d(v.box.width, v.box.depth, std::min(top, v.box.height)));
+    std::optional<std::filesystem::path> dir;
+    if (rc.out_dir) dir = *rc.out_dir / "segregation" / fmt::format("t{:.3f}", sim.time());
+    r.segregation["time"].push_back(sim.time());
+    r.segregation["states"].push_back(analyse_state(sim, *v.segregation, region, dir));
+  };
+  analyse();
   auto snapshot = [&] {
     r.snapshots.push_back({sim.time(), particles_of(sim)});
     if (rc.out_dir) write_final_state(*rc.out_dir, sim, fmt::format("t{:.3f}", sim.time()));
+    analyse();
     ++next;
   };
   run_checked(sim, v.check_every, v.duration, rc, "vibrate", [&] {
@@ -67,6 +85,7 @@ VibrateResult run_vibrate(const Scenario& scenario, const VibrateSetup& v, const
   r.lost = sim.stats().lost;
   r.run = run_summary(sim);
   if (rc.out_dir) write_final_state(*rc.out_dir, sim);
+  if (rc.out_dir && v.segregation) plot_segregation_vs_time(*rc.out_dir / "segregation", r.segregation);
   log::info("vibrate: {:.2f} s at {} mm / {} Hz, {} snapshots, {} particles lost", v.duration, v.motion.amplitude * 1e3,
             v.motion.frequency, r.snapshots.size(), r.lost);
   return r;
@@ -78,7 +97,7 @@ nlohmann::json to_json(const VibrateResult& r) {
     const std::string stem = fmt::format("t{:.3f}", s.time);
     shots.push_back({{"time", s.time}, {"spheres", "spheres_" + stem + ".csv"}, {"particles", "particles_" + stem + ".csv"}});
   }
-  return {{"test", "vibrate"},
+  nlohmann::json j = {{"test", "vibrate"},
           {"from", r.from_file.string()},
           {"amplitude", r.motion.amplitude},
           {"frequency", r.motion.frequency},
@@ -87,6 +106,8 @@ nlohmann::json to_json(const VibrateResult& r) {
           {"lost", r.lost},
           {"run", to_json(r.run)},
           {"units", {{"lengths", "m"}, {"frequency", "Hz"}, {"time", "s"}}}};
+  if (!r.segregation.is_null()) j["segregation"] = r.segregation;
+  return j;
 }
 
 }  // namespace pb::lab

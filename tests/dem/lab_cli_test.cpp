@@ -201,6 +201,58 @@ TEST(LabCli, GentleVibrationMovesTheBedWithTheBox) {
   EXPECT_EQ(r["run"]["lost"].get<long>(), 0);
 }
 
+TEST(LabCli, VibrateSegregationFollowsTheBoxAtEverySnapshot) {
+  // The gentle vibration's bed, glass on the left and blue on the right of x = 12 mm: it
+  // rides with the box, so every analysis — t = 0 and each snapshot, in the box where the
+  // vibration has it — sees the same state: pure halves (CoV 1) and the same front view.
+  test::TempDir dir;
+  std::string csv = "id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass\n";
+  int id = 0;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const double x = 0.0012 + 0.0021 * i;
+      csv += fmt::format("{},bead,{},{},{},0.001,1,0,0,0,0,0,0,0,0,0,0\n", id++, x > 0.012 ? "blue" : "glass", x, 0.0012 + 0.0021 * j);
+    }
+  test::write_text(dir / "bed.csv", csv);
+  test::write_text(dir / "v.yaml",
+                   "materials:\n"
+                   "  glass: {density: 2500, shear_modulus: 1.0e7, poisson: 0.25}\n"
+                   "  blue: {density: 2500, shear_modulus: 1.0e7, poisson: 0.25}\n"
+                   "  perspex: {density: 1190, shear_modulus: 1.0e8, poisson: 0.25}\n"
+                   "interactions:\n"
+                   "  - {pair: [glass, glass], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}\n"
+                   "  - {pair: [blue, blue], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}\n"
+                   "  - {pair: [glass, blue], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}\n"
+                   "  - {pair: [glass, perspex], restitution: 0.5, friction: 0.3, rolling_friction: 0.1}\n"
+                   "  - {pair: [blue, perspex], restitution: 0.5, friction: 0.3, rolling_friction: 0.1}\n"
+                   "shapes:\n"
+                   "  bead: {sphere: 1.0e-3}\n"
+                   "vibrate:\n  from: bed.csv\n"
+                   "  box: {width: 0.024, depth: 0.0075, height: 0.02, material: perspex}\n"
+                   "  amplitude: 0.001\n  frequency: 5\n  duration: 0.1\n  snapshots: [0.05, 0.1]\n"
+                   "  segregation:\n"
+                   "    front_view: {px_per_mm: 10, grid: 1x2, min_fill: 0.2}\n"
+                   "    layers: {thickness_mm: 2.5, bins_x: 2, bins_z: 1}\n"
+                   "    whole: {bins: [2, 1, 1]}\n"
+                   "    min_particles: 2\n");
+  std::string err;
+  ASSERT_EQ(test::run_cli("vibrate " + (dir / "v.yaml").string() + " --no-progress -o " + (dir / "out").string(), &err), 0) << err;
+  const auto r = read_json(dir / "out" / "vibrate.json");
+  const auto& seg = r["segregation"];
+  ASSERT_EQ(seg["time"].size(), 3u);
+  EXPECT_EQ(seg["time"][0].get<double>(), 0.0);
+  EXPECT_NEAR(seg["time"][2].get<double>(), 0.1, 1e-5);  // the step nearest the snapshot time
+  const double front0 = seg["states"][0]["front_view"]["materials"]["blue"]["cov"].get<double>();
+  for (const auto& s : seg["states"]) {
+    EXPECT_NEAR(s["whole"]["materials"]["blue"]["number"]["cov"].get<double>(), 1.0, 1e-12);
+    ASSERT_EQ(s["layers"].size(), 3u);
+    for (const auto& layer : s["layers"]) EXPECT_NEAR(layer["materials"]["blue"]["number"]["cov"].get<double>(), 1.0, 1e-12);
+    EXPECT_NEAR(s["front_view"]["materials"]["blue"]["cov"].get<double>(), front0, 1e-3);
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/segregation/cov_vs_time.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/segregation/t0.050/front_id.png"));
+}
+
 TEST(LabCli, ReplicatesReportMeanAndStd) {
   test::TempDir dir;
   test::write_text(dir / "drop.yaml", kBeads2mm + "drop: {shape: bead, material: glass, plate_material: perspex, height: 0.01}\n");

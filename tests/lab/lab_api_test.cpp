@@ -107,6 +107,63 @@ TEST(LabApi, HeapThroughTheCliGivesTheSameNumbers) {
   EXPECT_EQ(cli["run"]["steps"], api["run"]["steps"]);
 }
 
+TEST(LabApi, HeapSegregationSectionAnalysesTheFinalState) {
+  // Two materials of identical 2 mm beads, half the mass each.
+  const std::string cfg_text =
+      "materials:\n"
+      "  glass: {density: 2500, shear_modulus: 1.0e7, poisson: 0.25}\n"
+      "  blue: {density: 2500, shear_modulus: 1.0e7, poisson: 0.25}\n"
+      "  perspex: {density: 1190, shear_modulus: 1.0e8, poisson: 0.25}\n"
+      "interactions:\n"
+      "  - {pair: [glass, glass], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}\n"
+      "  - {pair: [blue, blue], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}\n"
+      "  - {pair: [glass, blue], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}\n"
+      "  - {pair: [glass, perspex], restitution: 0.5, friction: 0.3, rolling_friction: 0.1}\n"
+      "  - {pair: [blue, perspex], restitution: 0.5, friction: 0.3, rolling_friction: 0.1}\n"
+      "shapes:\n"
+      "  bead: {sphere: 1.0e-3}\n"
+      "seed: 5\n"
+      "heap:\n"
+      "  box: {width: 0.05, depth: 0.016, height: 0.04, material: perspex}\n"
+      "  funnel: {top_diameter: 0.035, outlet_diameter: 0.013, stem_length: 0.004, outlet_height: 0.03}\n"
+      "  feed:\n"
+      "    - {shape: bead, material: glass, mass_rate: 0.015, total_mass: 0.0006}\n"
+      "    - {shape: bead, material: blue, mass_rate: 0.015, total_mass: 0.0006}\n"
+      "  settle: {speed: 0.01, time: 0.05}\n"
+      "  max_time: 3\n"
+      "  segregation:\n"
+      "    colours: {glass: '#f2f2f2', blue: '#1f4fd1'}\n"
+      "    front_view: {px_per_mm: 10, bin_mm: 5, min_fill: 0.3}\n"
+      "    layers: {thickness_mm: 8, bins_x: 5, bins_z: 2}\n"
+      "    whole: {bins: [5, 1, 2]}\n"
+      "    min_particles: 2\n";
+  test::TempDir dir;
+  test::write_text(dir / "heap.yaml", cfg_text);
+  const LabConfig c = load_lab_config(dir / "heap.yaml", "heap");
+  RunControl rc;
+  rc.threads = 1;
+  rc.out_dir = dir / "out";
+  std::filesystem::create_directories(*rc.out_dir);
+  const HeapResult r = run_heap(c.scenario, read_heap_setup(c.section, c.scenario), rc);
+  ASSERT_FALSE(r.segregation.is_null());
+  const auto& s = r.segregation;
+  // Every used front-view bin's concentrations add up to 1, so the means do.
+  ASSERT_GE(s["front_view"]["bins_used"].get<int>(), 1);
+  EXPECT_NEAR(s["front_view"]["materials"]["glass"]["mean"].get<double>() +
+                  s["front_view"]["materials"]["blue"]["mean"].get<double>(),
+              1.0, 1e-9);
+  // The whole heap's number fraction is the heap's (identical beads: its mass fraction).
+  const auto whole = nlohmann::json::parse(test::read_text(dir / "out/segregation/whole.json"));
+  EXPECT_EQ(whole["particles_outside_region"].get<long>(), 0);
+  EXPECT_NEAR(whole["materials"]["glass"]["number"]["P"].get<double>(), r.mass_by_material.at("glass") / r.heap_mass,
+              1e-9);
+  ASSERT_EQ(s["layers"].size(), 2u);
+  EXPECT_NEAR(s["layer_thickness"].get<double>(), 0.008, 1e-12);
+  for (const char* f : {"segregation.json", "front_id.png", "front.json", "front_map_blue.png", "layers.png", "whole.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir / "out/segregation" / f)) << f;
+  EXPECT_TRUE(to_json(r).contains("segregation"));
+}
+
 TEST(LabApi, ParametersReachTheRun) {
   // A drop with the restitution of the glass–perspex pair overridden: the measured
   // restitution follows the override, and the report lists it.

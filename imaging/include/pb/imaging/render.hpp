@@ -78,4 +78,7 @@ struct RenderResult {
 /// Renders the table. Throws pb::Error for an empty selection, a bad size or no GL context.
 RenderResult render_spheres(const SphereTable& table, const RenderOptions& options);
 
+/// The description written beside a render (<stem>.render.json) that read_render_info reads.
+nlohmann::json render_info_json(const RenderResult& r, const RenderOptions& options, const std::string& source);
+
 }  // namespace pb::imaging

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pb/core/config_node.hpp"
+#include "pb/imaging/segregation.hpp"
 #include "pb/lab/heap_profile.hpp"
 #include "pb/lab/lab_geometry.hpp"
 #include "pb/lab/lab_types.hpp"
@@ -28,6 +29,8 @@ struct HeapSetup {
   SettleSpec settle;
   double max_time = 10, check_every = 1e-3, outlet_bin = 0.1;
   double column_width = 0;              ///< profile columns (0: two largest element diameters)
+  /// The `segregation:` section: front view, layers and whole heap of the final state.
+  std::optional<imaging::SegregationOptions> segregation;
 };
 
 /// Mass fraction of each material in the stream leaving the funnel, per time bin.
@@ -50,6 +53,7 @@ struct HeapResult {
   BoxSpec box;
   FunnelSpec funnel;
   RunSummary run;
+  nlohmann::json segregation;           ///< analyse_segregation's report (null without the section)
 };
 
 /// The `heap:` section; material and shape names resolved in `s`.

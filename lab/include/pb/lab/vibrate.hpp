@@ -2,9 +2,12 @@
 /// vibrate — continue from a heap state with sinusoidal vibration of the whole box (default
 /// 6 mm, 8 Hz, vertical); snapshots at given times.
 #include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
 
 #include "pb/core/config_node.hpp"
+#include "pb/imaging/segregation.hpp"
 #include "pb/lab/lab_geometry.hpp"
 #include "pb/lab/lab_types.hpp"
 #include "pb/lab/run_control.hpp"
@@ -20,6 +23,8 @@ struct VibrateSetup {
   double duration = 2, check_every = 1e-3;
   double scale = 1;
   std::vector<double> snapshots;     ///< times [s], sorted, in (0, duration]
+  /// The `segregation:` section: analysed at t = 0 and at every snapshot.
+  std::optional<imaging::SegregationOptions> segregation;
 };
 
 struct VibrateSnapshot {
@@ -33,6 +38,8 @@ struct VibrateResult {
   std::filesystem::path from_file;
   long lost = 0;
   RunSummary run;
+  /// With a segregation section: {time: [...], states: [report per time]} (t = 0 first).
+  nlohmann::json segregation;
 };
 
 VibrateSetup read_vibrate_setup(const ConfigNode& section, const dem::Scenario& s);
