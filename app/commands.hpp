@@ -17,5 +17,6 @@ void add_image_command(CLI::App& app, Action& action);
 void add_lab_commands(CLI::App& app, Action& action);
 void add_calibrate_command(CLI::App& app, Action& action);
 void add_export_commands(CLI::App& app, Action& action);
+void add_study_command(CLI::App& app, Action& action);
 
 }  // namespace pb::app

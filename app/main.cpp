@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   pb::app::add_lab_commands(app, action);
   pb::app::add_calibrate_command(app, action);
   pb::app::add_export_commands(app, action);
+  pb::app::add_study_command(app, action);
   pb::app::add_render_command(app, action);
   pb::app::add_image_command(app, action);
   pb::app::add_bench_command(app, action);

@@ -19,6 +19,7 @@ add_library(pb_lab STATIC
   src/vibrate.cpp
   src/lab_tests.cpp
   src/measure_file.cpp
-  src/segregation_setup.cpp)
+  src/segregation_setup.cpp
+  src/study.cpp)
 target_include_directories(pb_lab PUBLIC include PRIVATE src)
 target_link_libraries(pb_lab PUBLIC pb_dem pb_imaging pb_core nlohmann_json::nlohmann_json PRIVATE pb_warnings pb_plot OpenMP::OpenMP_CXX)

@@ -60,7 +60,7 @@ function(pb_test_suite name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 
-pb_test_suite(pb_lab_tests SOURCES lab/lab_api_test.cpp lab/parameter_set_test.cpp lab/config_node_test.cpp LIBS pb_lab pb_dem)
+pb_test_suite(pb_lab_tests SOURCES lab/lab_api_test.cpp lab/parameter_set_test.cpp lab/config_node_test.cpp lab/study_test.cpp LIBS pb_lab pb_dem fmt::fmt)
 pb_test_suite(pb_calibrate_tests SOURCES calibrate/calibrate_test.cpp calibrate/calibrate_dem_test.cpp LIBS pb_calibrate pb_lab)
 
 # kill -9 at three moments and --resume: the uninterrupted history.

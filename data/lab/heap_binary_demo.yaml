@@ -12,3 +12,10 @@ heap:
     - {shape: TAED, material: TAED, mass_rate: 0.004, total_mass: 0.0006}
   settle: {speed: 0.005, time: 0.1}
   max_time: 3
+  # The study's analysis of the final heap (docs/lab.md): front view as the camera sees it,
+  # four 2 mm layers across the depth, the whole heap; files in <out>/segregation/.
+  segregation:
+    colours: {BP: "#f2f2f2", TAED: "#1f4fd1"}
+    front_view: {px_per_mm: 20, bin_mm: 5, min_fill: 0.5, slab_mm: 2}
+    layers: {thickness_mm: 2, bins_x: 6, bins_z: 3}
+    whole: {bins: [6, 1, 3]}

@@ -121,6 +121,23 @@ TEST(Segregation, FrontViewPixelsGiveTheFrontLayerCount) {
         << m;
 }
 
+TEST(Segregation, APhotoIsAnalysedWithTheRendersBins) {
+  // The render itself as the "photo": the same pixels in the same bins give the same CoV.
+  std::mt19937 rng(3);
+  std::bernoulli_distribution taed(0.4);
+  const auto [t, p] = lattice(2, [&](double, double, double) { return taed(rng) ? 1 : 0; });
+  auto o = options(2);
+  const auto first = analyse_segregation(t, p, o);
+  test::TempDir dir;
+  write_png(dir / "photo.png", first.front->image);
+  o.photo = SegregationPhoto{dir / "photo.png", o.px_per_mm, {}};
+  const auto r = analyse_segregation(t, p, o).report;
+  ASSERT_TRUE(r.contains("photo"));
+  EXPECT_EQ(r["photo"]["bins_used"], r["front_view"]["bins_used"]);
+  for (const char* m : {"BP", "TAED"})
+    EXPECT_NEAR(r["photo"]["materials"][m]["cov"].get<double>(), r["front_view"]["materials"][m]["cov"].get<double>(), 1e-12);
+}
+
 TEST(Segregation, FilesAndAnUnanalysablePartNamed) {
   const auto [t, p] = lattice(8, [](double x, double, double) { return x > 30 ? 1 : 0; });
   const auto res = analyse_segregation(t, p, options(8));

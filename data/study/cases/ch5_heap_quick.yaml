@@ -1,0 +1,21 @@
+# Ch. 5 ternary heap, quick: 0.5 g in a 60 × 8 × 50 mm box at diameter scale 1.587, EP
+# enriched to 10 wt % (84 / 6 / 10) so a small heap holds some tens of EP granules.
+include: ../ternary_bp_taed_ep.yaml
+seed: 1
+time_step: {rayleigh_fraction: 0.25}
+heap:
+  scale: 1.587
+  box: {width: 0.060, depth: 0.008, height: 0.050, material: perspex}
+  funnel: {top_diameter: 0.030, outlet_diameter: 0.009, half_angle: 30, stem_length: 0.005, outlet_height: 0.045, material: perspex}
+  feed:
+    - {shape: BP,   material: BP,   mass_rate: 0.004, total_mass: 0.00042}
+    - {shape: TAED, material: TAED, mass_rate: 0.0003, total_mass: 0.00003}
+    - {shape: EP,   material: EP,   mass_rate: 0.0005, total_mass: 0.00005}
+  settle: {speed: 0.005, time: 0.1}
+  max_time: 3
+  segregation:
+    colours: {BP: "#f2f2f2", TAED: "#1f4fd1", EP: "#d12f2f"}
+    front_view: {px_per_mm: 20, bin_mm: 5, min_fill: 0.5, slab_mm: 2}
+    layers: {thickness_mm: 2, bins_x: 6, bins_z: 3}
+    whole: {bins: [6, 1, 3]}
+    min_particles: 5
