@@ -80,39 +80,51 @@ imaging::SegregationOptions read_segregation(const ConfigNode& c, const dem::Sce
   return o;
 }
 
+namespace {
+
+/// Scenario material → index in a table's material list, in order of first appearance (as
+/// the CSV readers number them).
+class MaterialIndex {
+ public:
+  MaterialIndex(const dem::MaterialTable& mats, std::vector<std::string>& names)
+      : mats_(mats), names_(names), index_(mats.size(), -1) {}
+  int operator()(int material) {
+    int& m = index_[material];
+    if (m < 0) {
+      m = static_cast<int>(names_.size());
+      names_.push_back(mats_.material(material).name);
+    }
+    return m;
+  }
+
+ private:
+  const dem::MaterialTable& mats_;
+  std::vector<std::string>& names_;
+  std::vector<int> index_;
+};
+
+}  // namespace
+
 imaging::SphereTable sphere_table(const dem::Simulation& sim) {
   const auto& b = sim.bodies();
   const auto& e = sim.elements();
-  const auto& mats = sim.scenario().materials;
   imaging::SphereTable t;
-  std::vector<int> index_of(mats.size(), -1);  // scenario material → table material (first appearance)
+  MaterialIndex index(sim.scenario().materials, t.materials);
   t.spheres.reserve(e.size());
   for (std::size_t k = 0; k < e.size(); ++k) {
     const int i = e.body[k];
-    int& m = index_of[b.material[i]];
-    if (m < 0) {
-      m = static_cast<int>(t.materials.size());
-      t.materials.push_back(mats.material(b.material[i]).name);
-    }
-    t.spheres.push_back({static_cast<long>(b.id[i]), m, e.x[k], e.r[k]});
+    t.spheres.push_back({static_cast<long>(b.id[i]), index(b.material[i]), e.x[k], e.r[k]});
   }
   return t;
 }
 
 imaging::ParticleSet particle_set(const dem::Simulation& sim) {
   const auto& b = sim.bodies();
-  const auto& mats = sim.scenario().materials;
   imaging::ParticleSet set;
   set.mass_basis = "particle mass";
-  std::vector<int> index_of(mats.size(), -1);
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    int& m = index_of[b.material[i]];
-    if (m < 0) {
-      m = static_cast<int>(set.materials.size());
-      set.materials.push_back(mats.material(b.material[i]).name);
-    }
-    set.particles.push_back({static_cast<long>(b.id[i]), m, b.x[i], b.mass[i]});
-  }
+  MaterialIndex index(sim.scenario().materials, set.materials);
+  for (std::size_t i = 0; i < b.size(); ++i)
+    set.particles.push_back({static_cast<long>(b.id[i]), index(b.material[i]), b.x[i], b.mass[i]});
   return set;
 }
 

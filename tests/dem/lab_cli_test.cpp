@@ -215,18 +215,7 @@ TEST(LabCli, VibrateSegregationFollowsTheBoxAtEverySnapshot) {
     }
   test::write_text(dir / "bed.csv", csv);
   test::write_text(dir / "v.yaml",
-                   "materials:\n"
-                   "  glass: {density: 2500, shear_modulus: 1.0e7, poisson: 0.25}\n"
-                   "  blue: {density: 2500, shear_modulus: 1.0e7, poisson: 0.25}\n"
-                   "  perspex: {density: 1190, shear_modulus: 1.0e8, poisson: 0.25}\n"
-                   "interactions:\n"
-                   "  - {pair: [glass, glass], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}\n"
-                   "  - {pair: [blue, blue], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}\n"
-                   "  - {pair: [glass, blue], restitution: 0.5, friction: 0.5, rolling_friction: 0.1}\n"
-                   "  - {pair: [glass, perspex], restitution: 0.5, friction: 0.3, rolling_friction: 0.1}\n"
-                   "  - {pair: [blue, perspex], restitution: 0.5, friction: 0.3, rolling_friction: 0.1}\n"
-                   "shapes:\n"
-                   "  bead: {sphere: 1.0e-3}\n"
+                   test::kBinaryBeads2mm +
                    "vibrate:\n  from: bed.csv\n"
                    "  box: {width: 0.024, depth: 0.0075, height: 0.02, material: perspex}\n"
                    "  amplitude: 0.001\n  frequency: 5\n  duration: 0.1\n  snapshots: [0.05, 0.1]\n"
