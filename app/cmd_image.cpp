@@ -55,7 +55,7 @@ void add_image_command(CLI::App& app, Action& action) {
   struct Args {
     std::string image, colours, background, roi, mask, spheres, render_info, particle_mm, grid, out;
     std::string classify = "unmix";
-    double px_per_mm = 0, bin_mm = 10, min_fill = 0.5, tolerance = 25, mix_gamma = 2.0;
+    double px_per_mm = 0, bin_mm = 10, min_fill = 0.5, tolerance = 25, mix_gamma = 1.0;
     int draws = 100;
     std::uint64_t seed = 1;
   };
@@ -76,8 +76,8 @@ void add_image_command(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"unmix", "nearest"}))
       ->capture_default_str();
   an->add_option("--mix-gamma", a->mix_gamma,
-                 "unmix: colours mix as (sRGB/255)^G; 2 for camera photos (lens blur in linear light, then JPEG), "
-                 "1 for images blurred or scaled by an image editor")
+                 "unmix: colours mix as (sRGB/255)^G; 1 for images blurred, scaled or coded in their stored values "
+                 "(image libraries, editors, renders), 2 for camera photos (lens blur in linear light, then JPEG)")
       ->check(CLI::Range(0.2, 5.0))
       ->capture_default_str();
   an->add_option("--tolerance", a->tolerance,

@@ -138,7 +138,7 @@ ImageAnalysis analyse_image(const Image& image, const ImageAnalysisOptions& o) {
   r["cols"] = a.grid.cols;
   r["min_fill"] = o.bins.min_fill;
   r["classification"] = {{"method", to_string(o.classify.method)},
-                         {"mix_gamma", o.classify.mix_gamma},
+                         {"mix_gamma", a.map.mix_gamma},
                          {"tolerance_delta_e", o.classify.tolerance},
                          {"background", to_hex(o.classify.background)},
                          {"background_pixels", a.map.background_pixels},

@@ -59,7 +59,8 @@ ClassMap classify_pixels(const Image& image, const ClassifyOptions& o) {
   if (unmix) {
     std::vector<Rgb> refs_rgb{o.background};
     for (const auto& m : o.materials) refs_rgb.push_back(m.colour);
-    unmixer.emplace(refs_rgb, o.mix_gamma);
+    map.mix_gamma = o.mix_gamma;
+    unmixer.emplace(refs_rgb, map.mix_gamma);
   }
   auto classify = [&](Rgb c) -> std::int32_t {
     std::int32_t& slot = lut[(std::uint32_t(c.r) << 16) | (std::uint32_t(c.g) << 8) | c.b];

@@ -30,13 +30,13 @@ constexpr double kFreeMargin = 0.3;
 
 }  // namespace
 
-Unmixer::Unmixer(const std::vector<Rgb>& references, double mix_gamma) : gamma_(mix_gamma) {
+Unmixer::Unmixer(const std::vector<Rgb>& references, double mix_gamma, int max_parts) : gamma_(mix_gamma) {
   require(!references.empty() && references.size() <= 16, "unmixing: between 1 and 16 reference colours");
   require(mix_gamma > 0 && std::isfinite(mix_gamma), "unmixing: the mixing gamma must be positive");
   for (Rgb c : references) ref_.push_back(to_space(c));
   const int n = static_cast<int>(ref_.size());
-  subsets_ = subsets_up_to(n, 3);
-  if (n >= 2 && n <= 4) {
+  subsets_ = subsets_up_to(n, std::clamp(max_parts, 1, 3));
+  if (max_parts >= 3 && n >= 2 && n <= 4) {
     Eigen::MatrixXd A(3, n - 1);
     for (int k = 0; k + 1 < n; ++k) A.col(k) = ref_[k] - ref_[n - 1];
     Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A);

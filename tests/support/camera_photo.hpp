@@ -20,6 +20,8 @@ struct CameraPhotoSpec {
   double grain_min_px = 6, grain_max_px = 10;  ///< grain diameters on the sensor
   double blur_sigma_px = 1.0;                  ///< optics
   bool blur_in_linear_light = true;            ///< optics; false: an image editor's blur of the sRGB values
+  bool shading = true;                         ///< false: flat colours, as an ID render
+  int supersample = 4;                         ///< sub-pixels per pixel side (1: hard pixel edges, as a render)
   double noise = 1.5;                          ///< sensor noise, sRGB levels (σ)
   int bin_px = 60;                             ///< bins for the exact concentrations
   std::vector<imaging::Rgb> colours;           ///< per material
@@ -41,7 +43,7 @@ inline double srgb_encode(double linear) {
 }
 
 inline CameraPhoto camera_photo(const CameraPhotoSpec& s) {
-  constexpr int kSuper = 4;
+  const int kSuper = s.supersample;
   const int W = s.width * kSuper, H = s.height * kSuper;
   const int nmat = static_cast<int>(s.colours.size());
   std::mt19937 rng(s.seed);
@@ -111,7 +113,7 @@ inline CameraPhoto camera_photo(const CameraPhotoSpec& s) {
         const auto& g = grains[gi];
         const double dx = (x + 0.5) / kSuper - g.x, dy = (y + 0.5) / kSuper - g.y;
         const double rim = std::sqrt(std::max(0.0, 1 - (dx * dx + dy * dy) / (g.r * g.r)));
-        const double shade = g.shade * (0.8 + 0.2 * rim);
+        const double shade = s.shading ? g.shade * (0.8 + 0.2 * rim) : 1.0;
         for (int k = 0; k < 3; ++k) c[k] = shade * lin[g.material][k] + (1 - shade) * bg[k];
         const int bx = x / kSuper / s.bin_px, by = y / kSuper / s.bin_px;
         if (bx < bins_x && by < bins_y)

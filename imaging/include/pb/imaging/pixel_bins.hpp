@@ -30,7 +30,9 @@ struct ClassifyOptions {
   std::vector<PaletteEntry> materials;
   Rgb background{0, 0, 0};
   Classification method = Classification::unmix;
-  double mix_gamma = 2.0;                 ///< unmix: colours mix as (sRGB/255)^mix_gamma (unmixing.hpp)
+  /// unmix: colours mix as (sRGB/255)^mix_gamma (unmixing.hpp): 1 for images blurred, scaled
+  /// or coded in their stored values; 2 for a camera's photos (lens blur in linear light)
+  double mix_gamma = 1.0;
   double tolerance = 25;                  ///< largest ΔE*ab to the nearest reference colour (unmix: to the mix)
   std::optional<Image> mask;              ///< black pixels are not powder
   std::vector<Eigen::Vector2d> roi;       ///< polygon in pixel coordinates; empty = the whole image
@@ -49,6 +51,7 @@ struct ClassMap {
   std::vector<long> material_pixels;  ///< per material, pixels labelled with it
   std::vector<double> material_area;  ///< per material, pixel area [px²] (unmix: Σ fractions)
   long background_pixels = 0, unclassified_pixels = 0, outside_pixels = 0;
+  double mix_gamma = 0;  ///< unmix: the gamma used
   /// Area [px²] of material m in pixel i (1 or 0 with nearest).
   double area(std::size_t i, int m) const {
     if (mix_of.empty()) return label[i] == m ? 1.0 : 0.0;

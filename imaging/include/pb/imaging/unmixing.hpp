@@ -18,11 +18,13 @@ struct Unmixed {
 class Unmixer {
  public:
   /// `references`: the colours a pixel may be a mix of (materials and background), at most 16.
-  /// Colours are mixed as (sRGB/255)^mix_gamma: 1 mixes the stored values, as JPEG coding and
-  /// an image editor's blur do; 2.2 mixes (about) linear light, as a lens's blur does. The
-  /// default 2.0 lies between: a camera's photo is blurred in linear light, then JPEG-coded
+  /// Colours are mixed as (sRGB/255)^mix_gamma: 1 mixes the stored values, as JPEG coding,
+  /// image libraries' blurs and rescaling do; 2.2 mixes (about) linear light, as a lens's blur
+  /// does, and 2 suits a camera's photo best: blurred in linear light, then JPEG-coded
   /// (docs/imaging.md has the errors of each choice on both kinds of image).
-  explicit Unmixer(const std::vector<Rgb>& references, double mix_gamma = 2.0);
+  /// max_parts (1–3): how many references one pixel may mix; below 3 the fractions are
+  /// always the clamped best fit (no sum-to-one solution over all references).
+  explicit Unmixer(const std::vector<Rgb>& references, double mix_gamma = 1.0, int max_parts = 3);
   Unmixed unmix(Rgb pixel) const;
 
  private:
