@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "pb/core/error.hpp"
+#include "pb/core/log.hpp"
 #include "pb/imaging/pixel_bins.hpp"
 
 namespace pb::lab {
@@ -133,9 +135,14 @@ nlohmann::json analyse_state(const dem::Simulation& sim, imaging::SegregationOpt
   o.region = region;
   const auto spheres = sphere_table(sim);
   const auto particles = particle_set(sim);
-  const auto res = imaging::analyse_segregation(spheres, particles, o);
-  if (out_dir) imaging::write_segregation(*out_dir, res);
-  return res.report;
+  try {
+    const auto res = imaging::analyse_segregation(spheres, particles, o);
+    if (out_dir) imaging::write_segregation(*out_dir, res);
+    return res.report;
+  } catch (const Error& e) {  // the run's own results stand; the analysis says why it is missing
+    log::warn("{}", e.what());
+    return {{"error", e.what()}};
+  }
 }
 
 }  // namespace pb::lab

@@ -21,7 +21,8 @@ imaging::SphereTable sphere_table(const dem::Simulation& sim);
 imaging::ParticleSet particle_set(const dem::Simulation& sim);  ///< masses from the bodies
 
 /// Analyses the state in `region` [m] (the options' region replaced) and, with `out_dir`,
-/// writes the files there. The report JSON.
+/// writes the files there. The report JSON; a part that cannot be analysed (e.g. a bin
+/// taller than the heap) gives {"error": why}, with a warning, and the run's results stand.
 nlohmann::json analyse_state(const dem::Simulation& sim, imaging::SegregationOptions options,
                              const Eigen::AlignedBox3d& region, const std::optional<std::filesystem::path>& out_dir);
 

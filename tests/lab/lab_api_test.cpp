@@ -137,6 +137,24 @@ TEST(LabApi, HeapSegregationSectionAnalysesTheFinalState) {
   EXPECT_TRUE(to_json(r).contains("segregation"));
 }
 
+TEST(LabApi, AnUnanalysableSegregationPartKeepsTheHeap) {
+  // A 50 mm bin is taller than this heap: the analysis says so, the heap's results stand.
+  std::string heap = test::kBinaryBeadHeap;
+  heap.replace(heap.find("bin_mm: 2.5"), 11, "bin_mm: 50");
+  test::TempDir dir;
+  test::write_text(dir / "heap.yaml", test::kBinaryBeads2mm + heap);
+  const LabConfig c = load_lab_config(dir / "heap.yaml", "heap");
+  RunControl rc;
+  rc.threads = 1;
+  rc.out_dir = dir / "out";
+  std::filesystem::create_directories(*rc.out_dir);
+  const HeapResult r = run_heap(c.scenario, read_heap_setup(c.section, c.scenario), rc);
+  ASSERT_TRUE(r.segregation.contains("error"));
+  EXPECT_NE(r.segregation["error"].get<std::string>().find("segregation front_view"), std::string::npos);
+  EXPECT_GT(r.heap_mass, 0.0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/particles_final.csv"));
+}
+
 TEST(LabApi, ParametersReachTheRun) {
   // A drop with the restitution of the glass–perspex pair overridden: the measured
   // restitution follows the override, and the report lists it.
