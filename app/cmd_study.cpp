@@ -20,7 +20,8 @@ void add_study_command(CLI::App& app, Action& action) {
                "particle counts and wall times");
   cmd->add_option("case", a->name,
                   "ch4 (binary BP/TAED: clumps vs rolling friction, vibration), ch5 (ternary with coated EP), ch6 (size "
-                  "scaling, agglomerated EP), or a case file like data/study/cases/ch4.yaml")
+                  "scaling of the TAED heap), ch6_ep (round vs agglomerated EP), or a case file like "
+                  "data/study/cases/ch4.yaml")
       ->required();
   cmd->add_flag("--quick", a->quick, "Each variant's small quick_config and a short vibration (minutes, not hours)");
   cmd->add_option("--replicates", a->replicates, "Runs per variant (seeds seed, seed + 1, …)")

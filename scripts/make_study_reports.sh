@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PB=${PB:-build/app/powderbench}
-for chapter in "${@:-ch4 ch5 ch6}"; do
+for chapter in "${@:-ch4 ch5 ch6 ch6_ep}"; do
   for c in $chapter; do
     "$PB" study "$c" --quick --replicates 3 --no-progress -o "build/study_$c"
     mkdir -p "docs/study/$c"

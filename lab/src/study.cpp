@@ -133,6 +133,12 @@ LabConfig vibrate_config(const LabConfig& heap, const std::filesystem::path& hea
   return make_lab_config("vibrate", heap.scenario, s);
 }
 
+/// heap.scale as run: the variant's override, else the config's (1 when absent).
+double scale_of(const LabConfig& cfg, const ParameterSet& set) {
+  if (const ParameterValue* s = set.find("heap.scale"); s && std::holds_alternative<double>(*s)) return std::get<double>(*s);
+  return cfg.section.json().value("scale", 1.0);
+}
+
 struct Stat {
   double mean = NAN, std = NAN;
   bool found = false;
@@ -223,13 +229,13 @@ void plot_comparison(const std::filesystem::path& path, const nlohmann::json& ro
 }  // namespace
 
 std::filesystem::path study_case_file(const std::string& name, const std::filesystem::path& source_dir) {
-  if (name == "ch4" || name == "ch5" || name == "ch6") {
+  if (name == "ch4" || name == "ch5" || name == "ch6" || name == "ch6_ep") {
     const auto f = source_dir / "data/study/cases" / (name + ".yaml");
     if (!std::filesystem::exists(f))
       throw Error(fmt::format("study {}: {}: no such case file (run from the repository root)", name, f.string()));
     return f;
   }
-  if (!std::filesystem::exists(name)) throw Error(fmt::format("study: '{}' is not ch4, ch5, ch6 or a case file", name));
+  if (!std::filesystem::exists(name)) throw Error(fmt::format("study: '{}' is not ch4, ch5, ch6, ch6_ep or a case file", name));
   return name;
 }
 
@@ -296,7 +302,7 @@ nlohmann::json run_study(const std::filesystem::path& case_file, const StudyOpti
                             {"config", std::filesystem::relative(o.quick ? v.quick_config : v.config,
                                                                  std::filesystem::current_path())
                                            .string()},
-                            {"scale", cfg.section.json().value("scale", 1.0)},
+                            {"scale", scale_of(cfg, v.set)},
                             {"particles", stat_of(summary, "heap.run.inserted").mean},
                             {"heap_wall_seconds", heap_wall / o.replicates}};
     if (v.vibrate) entry["vibrate_wall_seconds"] = vib_wall / o.replicates;

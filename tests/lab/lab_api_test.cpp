@@ -107,17 +107,21 @@ TEST(LabApi, HeapThroughTheCliGivesTheSameNumbers) {
   EXPECT_EQ(cli["run"]["steps"], api["run"]["steps"]);
 }
 
-TEST(LabApi, HeapSegregationSectionAnalysesTheFinalState) {
-  // Two materials of identical 2 mm beads, half the mass each.
-  const std::string cfg_text = test::kBinaryBeads2mm + test::kBinaryBeadHeap;
-  test::TempDir dir;
-  test::write_text(dir / "heap.yaml", cfg_text);
+/// Runs the heap config `text` on one thread with its files in dir/out.
+HeapResult run_heap_in(const test::TempDir& dir, const std::string& text) {
+  test::write_text(dir / "heap.yaml", text);
   const LabConfig c = load_lab_config(dir / "heap.yaml", "heap");
   RunControl rc;
   rc.threads = 1;
   rc.out_dir = dir / "out";
   std::filesystem::create_directories(*rc.out_dir);
-  const HeapResult r = run_heap(c.scenario, read_heap_setup(c.section, c.scenario), rc);
+  return run_heap(c.scenario, read_heap_setup(c.section, c.scenario), rc);
+}
+
+TEST(LabApi, HeapSegregationSectionAnalysesTheFinalState) {
+  // Two materials of identical 2 mm beads, half the mass each.
+  test::TempDir dir;
+  const HeapResult r = run_heap_in(dir, test::kBinaryBeads2mm + test::kBinaryBeadHeap);
   ASSERT_FALSE(r.segregation.is_null());
   const auto& s = r.segregation;
   // Every used front-view bin's concentrations add up to 1, so the means do.
@@ -142,13 +146,7 @@ TEST(LabApi, AnUnanalysableSegregationPartKeepsTheHeap) {
   std::string heap = test::kBinaryBeadHeap;
   heap.replace(heap.find("bin_mm: 2.5"), 11, "bin_mm: 50");
   test::TempDir dir;
-  test::write_text(dir / "heap.yaml", test::kBinaryBeads2mm + heap);
-  const LabConfig c = load_lab_config(dir / "heap.yaml", "heap");
-  RunControl rc;
-  rc.threads = 1;
-  rc.out_dir = dir / "out";
-  std::filesystem::create_directories(*rc.out_dir);
-  const HeapResult r = run_heap(c.scenario, read_heap_setup(c.section, c.scenario), rc);
+  const HeapResult r = run_heap_in(dir, test::kBinaryBeads2mm + heap);
   ASSERT_TRUE(r.segregation.contains("error"));
   EXPECT_NE(r.segregation["error"].get<std::string>().find("segregation front_view"), std::string::npos);
   EXPECT_GT(r.heap_mass, 0.0);

@@ -20,7 +20,7 @@ struct StudyOptions {
   RunControl run;         ///< out_dir is required: the runs, study.json, report.md, comparison.png
 };
 
-/// The case file for `name`: a path to a file, or ch4|ch5|ch6 in data/study/cases/.
+/// The case file for `name`: a path to a file, or ch4|ch5|ch6|ch6_ep in data/study/cases/.
 std::filesystem::path study_case_file(const std::string& name, const std::filesystem::path& source_dir);
 
 /// Runs the case and writes study.json, report.md and comparison.png into run.out_dir.
