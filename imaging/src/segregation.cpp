@@ -64,7 +64,7 @@ SegregationResult analyse_segregation(const SphereTable& spheres, const Particle
 
   if (o.front_view) {
     res.front = part("front_view", [&] {
-      RenderOptions ro;
+      RenderOptions& ro = res.front_render;
       ro.view = "front";
       ro.px_per_m = o.px_per_mm * 1e3;
       ro.region = o.region;
@@ -141,8 +141,8 @@ void write_segregation(const std::filesystem::path& dir, const SegregationResult
   std::filesystem::create_directories(dir);
   if (res.front) {
     write_png(dir / "front_id.png", res.front->image);
-    RenderOptions ro;
-    write_file_atomic(dir / "front_id.render.json", render_info_json(*res.front, ro, "segregation").dump(2) + "\n");
+    write_file_atomic(dir / "front_id.render.json",
+                      render_info_json(*res.front, res.front_render, "segregation").dump(2) + "\n");
     write_image_analysis(dir / "front.json", *res.front_analysis, res.front_options);
   }
   if (res.photo_analysis) write_image_analysis(dir / "photo.json", *res.photo_analysis, res.photo_options);

@@ -133,11 +133,7 @@ nlohmann::json analyse_heap_segregation(const Simulation& sim, const HeapSetup& 
                                         const RunControl& rc) {
   const double d = largest_element_diameter(sim.scenario());
   double top = r.angle.height + d;
-  if (!std::isfinite(top) || top <= d) {
-    top = 0;
-    const auto& e = sim.elements();
-    for (std::size_t k = 0; k < e.size(); ++k) top = std::max(top, e.x[k].z() + e.r[k]);
-  }
+  if (!std::isfinite(top) || top <= d) top = highest_element_top(sim);
   const Eigen::AlignedBox3d region(Eigen::Vector3d::Zero(),
                                    Eigen::Vector3d(h.box.width, h.box.depth, std::min(top, h.box.height)));
   std::optional<std::filesystem::path> dir;

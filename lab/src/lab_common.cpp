@@ -47,6 +47,13 @@ void scale_shapes(Scenario& s, double scale) {
   for (auto& sh : s.shapes) scale_shape(sh, scale);
 }
 
+double highest_element_top(const Simulation& sim) {
+  const auto& e = sim.elements();
+  double top = 0;
+  for (std::size_t k = 0; k < e.size(); ++k) top = std::max(top, e.x[k].z() + e.r[k]);
+  return top;
+}
+
 double largest_element_diameter(const Scenario& s) { return 2 * dem::largest_element_radius(s); }
 
 ElementData element_data(const Simulation& sim) {

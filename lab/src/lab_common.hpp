@@ -35,6 +35,8 @@ void scale_shape(dem::Shape& shape, double scale);
 void scale_shapes(Scenario& s, double scale);
 /// Largest element diameter over the scenario's shapes.
 double largest_element_diameter(const Scenario& s);
+/// The highest point of any element sphere [m] (0 with none).
+double highest_element_top(const Simulation& sim);
 
 BoxSpec read_box(const ConfigNode& c);
 FunnelSpec read_funnel(const ConfigNode& c, const BoxSpec& box);

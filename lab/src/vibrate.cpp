@@ -61,9 +61,7 @@ VibrateResult run_vibrate(const Scenario& scenario, const VibrateSetup& v, const
   auto analyse = [&] {  // the box where the vibration has it now, up to the bed's top
     if (!v.segregation) return;
     const Eigen::Vector3d shift = v.motion.displacement(sim.time());
-    double top = 0;
-    const auto& e = sim.elements();
-    for (std::size_t k = 0; k < e.size(); ++k) top = std::max(top, e.x[k].z() + e.r[k] - shift.z());
+    const double top = highest_element_top(sim) - shift.z();
     const Eigen::AlignedBox3d region(shift, shift + Eigen::Vector3d(v.box.width, v.box.depth, std::min(top, v.box.height)));
     std::optional<std::filesystem::path> dir;
     if (rc.out_dir) dir = *rc.out_dir / "segregation" / fmt::format("t{:.3f}", sim.time());

@@ -49,6 +49,7 @@ struct SegregationOptions {
 struct SegregationResult {
   nlohmann::json report;                      ///< the summary, as segregation.json holds it
   std::optional<RenderResult> front;          ///< the ID render
+  RenderOptions front_render;                 ///< how it was rendered
   std::optional<ImageAnalysis> front_analysis, photo_analysis;
   ImageAnalysisOptions front_options, photo_options;
   nlohmann::json layers, whole;               ///< the full analyse_bins3d reports
