@@ -43,8 +43,8 @@ double resident_bytes() {
 /// The pour benchmark of data/bench/pour_10k.yaml, built in code: d = 1 mm spheres (or
 /// 5-sphere clumps of the same element size), ρ = 1000, E = 25 MPa, ν = 0.25, e = 0.3,
 /// μ = 0.5, μr = 0.05, a 30×16×60 mm box, dt = 20 % T_R; bodies start on a jittered
-/// lattice near the floor so the bed settles quickly.
-dem::Scenario pour_scenario(long bodies, bool clumps) {
+/// lattice near the floor so the bed settles quickly. surface_energy > 0: JKR contacts.
+dem::Scenario pour_scenario(long bodies, bool clumps, double surface_energy = 0.0) {
   using namespace pb::dem;
   Scenario s;
   s.seed = 1;
@@ -55,6 +55,7 @@ dem::Scenario pour_scenario(long bodies, bool clumps) {
   in.restitution = 0.3;
   in.friction = 0.5;
   in.rolling_friction = 0.05;
+  in.surface_energy = surface_energy;
   s.materials.set_interaction(m, m, in);
   const double r = 0.5e-3;
   if (clumps) {
@@ -132,6 +133,7 @@ struct PourArgs {
   int repeat = 3;
   std::vector<int> threads{1, 2};
   int busy = 0;
+  double surface_energy = 0.0;
   bool whole = false;
   std::string bed, json;
 };
@@ -176,6 +178,7 @@ int bench_whole_pour(const PourArgs& a) {
 int bench_pour(const PourArgs& a) {
   const bool clumps = a.clumps > 0;
   const long bodies = clumps ? a.clumps : a.spheres;
+  if (a.whole && a.surface_energy > 0) throw Error("bench pour: --surface-energy times the settled bed, not --whole");
   if (a.whole) return bench_whole_pour(a);
   fmt::print("pour: {}, settle {:.3g} s, then the best of {} x {} timed steps{}\n", pour_bodies(a), a.settle, a.repeat,
              a.steps, busy_note(a));
@@ -188,46 +191,59 @@ int bench_pour(const PourArgs& a) {
              "sphere-steps/s", "B/sphere");
   double base = 0.0;
   nlohmann::json rows = nlohmann::json::array();
+  // With --surface-energy, each thread count times the non-cohesive bed first: the baseline
+  // the JKR rate is compared with, measured in the same run.
+  std::vector<double> gammas{0.0};
+  if (a.surface_energy > 0) gammas.push_back(a.surface_energy);
   for (int th : a.threads) {
-    omp_set_num_threads(th);
-    const double rss0 = resident_bytes();
-    dem::Simulation sim(pour_scenario(bodies, clumps));
-    if (!a.bed.empty() && std::filesystem::exists(a.bed)) {
-      sim.load_checkpoint(a.bed);  // the settled bed of an earlier run with the same --spheres/--clumps
-    } else {
-      sim.run_until(a.settle);
-      if (!a.bed.empty()) sim.save_checkpoint(a.bed);
+    double hertz_rate = 0.0;
+    for (double gamma : gammas) {
+      omp_set_num_threads(th);
+      const double rss0 = resident_bytes();
+      dem::Simulation sim(pour_scenario(bodies, clumps, gamma));
+      if (!a.bed.empty() && std::filesystem::exists(a.bed) && gamma == 0.0) {
+        sim.load_checkpoint(a.bed);  // the settled bed of an earlier run with the same --spheres/--clumps
+      } else {
+        sim.run_until(a.settle);
+        if (!a.bed.empty() && gamma == 0.0) sim.save_checkpoint(a.bed);
+      }
+      const double bytes = (resident_bytes() - rss0) / sim.elements().size();
+      const long builds0 = sim.stats().neighbour_builds, steps0 = sim.stats().steps, fewer0 = sim.stats().steps_on_fewer_threads;
+      const double sphere_steps = a.steps * static_cast<double>(sim.elements().size());  // per block
+      std::vector<double> rates;  // sphere-steps/s of each block
+      for (int rep = 0; rep < a.repeat; ++rep) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (long k = 0; k < a.steps; ++k) sim.step();
+        rates.push_back(sphere_steps / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
+      const double fewer = static_cast<double>(sim.stats().steps_on_fewer_threads - fewer0) / std::max(1L, sim.stats().steps - steps0);
+      const double rate = *std::max_element(rates.begin(), rates.end());
+      const double slowest = *std::min_element(rates.begin(), rates.end());
+      if (base == 0.0) base = rate;
+      if (gamma == 0.0) hertz_rate = rate;
+      fmt::print("{:>8} {:>10} {:>10} {:>14.0f} {:>14.3g} {:>12.0f}   ({:.2f}x the first row; slowest block {:.3g})\n", th,
+                 sim.elements().size(), sim.contact_count(), rate / sim.elements().size(), rate, bytes, rate / base, slowest);
+      if (gamma > 0.0)
+        fmt::print("{:>8} JKR, surface energy {:.3g} J/m2: {:.2f}x the non-cohesive rate above ({} bonded contacts)\n", "",
+                   gamma, rate / hertz_rate, sim.contact_count());
+      std::string blocks;
+      for (double r : rates) blocks += fmt::format(" {:.3g}", r);
+      fmt::print("{:>8} blocks (sphere-steps/s):{}\n", "", blocks);
+      const long builds = sim.stats().neighbour_builds - builds0;
+      if (fewer > 0) fmt::print("{:>8} {:.0f} % of the steps on fewer threads (another process held a core)\n", "", 100 * fewer);
+      fmt::print("{:>8} {} listed pairs ({:.2f} per sphere), a neighbour-list build every {:.0f} steps\n", "",
+                 sim.neighbour_pairs(), static_cast<double>(sim.neighbour_pairs()) / sim.elements().size(),
+                 builds > 0 ? static_cast<double>(a.steps * a.repeat) / builds : 0.0);
+      rows.push_back({{"threads", th}, {"spheres", sim.elements().size()}, {"contacts", sim.contact_count()},
+                      {"sphere_steps_per_s", rate}, {"slowest_block_sphere_steps_per_s", slowest},
+                      {"bytes_per_sphere", bytes}, {"neighbour_pairs", sim.neighbour_pairs()},
+                      {"fraction_of_steps_on_fewer_threads", fewer}, {"surface_energy", gamma},
+                      {"rate_over_non_cohesive", rate / hertz_rate}});
     }
-    const double bytes = (resident_bytes() - rss0) / sim.elements().size();
-    const long builds0 = sim.stats().neighbour_builds, steps0 = sim.stats().steps, fewer0 = sim.stats().steps_on_fewer_threads;
-    const double sphere_steps = a.steps * static_cast<double>(sim.elements().size());  // per block
-    std::vector<double> rates;  // sphere-steps/s of each block
-    for (int rep = 0; rep < a.repeat; ++rep) {
-      const auto t0 = std::chrono::steady_clock::now();
-      for (long k = 0; k < a.steps; ++k) sim.step();
-      rates.push_back(sphere_steps / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-    const double fewer = static_cast<double>(sim.stats().steps_on_fewer_threads - fewer0) / std::max(1L, sim.stats().steps - steps0);
-    const double rate = *std::max_element(rates.begin(), rates.end());
-    const double slowest = *std::min_element(rates.begin(), rates.end());
-    if (base == 0.0) base = rate;
-    fmt::print("{:>8} {:>10} {:>10} {:>14.0f} {:>14.3g} {:>12.0f}   ({:.2f}x the first row; slowest block {:.3g})\n", th,
-               sim.elements().size(), sim.contact_count(), rate / sim.elements().size(), rate, bytes, rate / base, slowest);
-    std::string blocks;
-    for (double r : rates) blocks += fmt::format(" {:.3g}", r);
-    fmt::print("{:>8} blocks (sphere-steps/s):{}\n", "", blocks);
-    const long builds = sim.stats().neighbour_builds - builds0;
-    if (fewer > 0) fmt::print("{:>8} {:.0f} % of the steps on fewer threads (another process held a core)\n", "", 100 * fewer);
-    fmt::print("{:>8} {} listed pairs ({:.2f} per sphere), a neighbour-list build every {:.0f} steps\n", "",
-               sim.neighbour_pairs(), static_cast<double>(sim.neighbour_pairs()) / sim.elements().size(),
-               builds > 0 ? static_cast<double>(a.steps * a.repeat) / builds : 0.0);
-    rows.push_back({{"threads", th}, {"spheres", sim.elements().size()}, {"contacts", sim.contact_count()},
-                    {"sphere_steps_per_s", rate}, {"slowest_block_sphere_steps_per_s", slowest},
-                    {"bytes_per_sphere", bytes}, {"neighbour_pairs", sim.neighbour_pairs()},
-                    {"fraction_of_steps_on_fewer_threads", fewer}});
   }
   if (!a.json.empty())
     write_file_atomic(a.json, nlohmann::json{{"units", {{"sphere_steps_per_s", "1/s"}, {"slowest_block_sphere_steps_per_s", "1/s"},
+                                                        {"surface_energy", "J/m2"},
                                                         {"bytes_per_sphere", "B"}}},
                                              {"rows", rows}}.dump(2) + "\n");
   return 0;
@@ -312,24 +328,36 @@ int bench_render(long spheres, int width, int height, int analyse_side, const st
   return 0;
 }
 
-int bench_heap(const std::string& config, const std::string& out, const std::string& json_out) {
-  if (!std::filesystem::exists(config))
-    throw Error(fmt::format("bench heap: {}: no such config (run from the repository root or give --config)", config));
+struct HeapArgs {
+  std::string config = "data/lab/heap_taed_scale2.yaml", out = "bench_heap_out", json;
+  double scale = 0.0;     ///< > 0: overrides heap.scale (the same feed mass: 8× the clumps at 1 than at 2)
+  double max_time = 0.0;  ///< > 0: overrides heap.max_time (a partial run: its rate, how far it got)
+};
+
+int bench_heap(const HeapArgs& a) {
+  if (!std::filesystem::exists(a.config))
+    throw Error(fmt::format("bench heap: {}: no such config (run from the repository root or give --config)", a.config));
   lab::RunControl rc;
-  rc.out_dir = out;
+  rc.out_dir = a.out;
   rc.progress = lab::progress_printer();
+  lab::ParameterSet params;
+  if (a.scale > 0) params.set("heap.scale", a.scale);
+  if (a.max_time > 0) params.set("heap.max_time", a.max_time);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r = lab::run_lab(lab::load_lab_config(config, "heap"), {}, rc);
+  const auto r = lab::run_lab(lab::load_lab_config(a.config, "heap"), params, rc);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  fmt::print("heap {}: {} particles, {} spheres, {:.3f} s of process in {:.0f} s wall ({:.2f} h) on {} threads, "
-             "{:.3g} sphere-steps/s; angle of repose {:.1f}° (fit {:.1f}°), bulk density {:.0f} kg/m³\n",
-             config, r["run"]["particles"].get<long>(), r["run"]["spheres"].get<long>(), r["run"]["time"].get<double>(), sec,
-             sec / 3600, r["run"]["threads"].get<int>(), r["run"]["sphere_steps_per_s"].get<double>(),
+  const bool settled = r.value("settled", false);
+  fmt::print("heap {}{}: {} particles, {} spheres, {:.3f} s of process in {:.0f} s wall ({:.2f} h) on {} threads, "
+             "{:.3g} sphere-steps/s; angle of repose {:.1f}° (fit {:.1f}°), bulk density {:.0f} kg/m³{}\n",
+             a.config, a.scale > 0 ? fmt::format(" at scale {}", a.scale) : "", r["run"]["particles"].get<long>(),
+             r["run"]["spheres"].get<long>(), r["run"]["time"].get<double>(), sec, sec / 3600,
+             r["run"]["threads"].get<int>(), r["run"]["sphere_steps_per_s"].get<double>(),
              r["angle_of_repose_deg"].get<double>(), r["angle_of_repose_fit_deg"].get<double>(),
-             r["bulk_density"].get<double>());
-  if (!json_out.empty()) {
-    nlohmann::json j = {{"config", config}, {"wall_seconds", sec}, {"result", r}, {"units", {{"wall_seconds", "s"}}}};
-    write_file_atomic(json_out, j.dump(2) + "\n");
+             r["bulk_density"].get<double>(), settled ? "" : " (PARTIAL: stopped before the heap settled)");
+  if (!a.json.empty()) {
+    nlohmann::json j = {{"config", a.config}, {"wall_seconds", sec}, {"settled", settled}, {"result", r},
+                        {"units", {{"wall_seconds", "s"}}}};
+    write_file_atomic(a.json, j.dump(2) + "\n");
   }
   return 0;
 }
@@ -368,6 +396,9 @@ void add_bench_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(0, 256))->capture_default_str();
   pour->add_flag("--whole", p->whole, "Time the pour from insertion (a factory rains the bodies in) for --steps steps, "
                                       "once per thread count, instead of blocks on a settled bed (35000 steps: to rest)");
+  pour->add_option("--surface-energy", p->surface_energy, "JKR surface energy [J/m2]: each thread count times the "
+                                                          "non-cohesive bed, then the same bed with JKR contacts (settled bed only)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   pour->add_option("--json", p->json, "Write the rows as JSON");
   struct RenderArgs {
     long spheres = 1000000;
@@ -384,16 +415,19 @@ void add_bench_command(CLI::App& app, Action& action) {
   render->add_option("--json", r->json, "Write the rows as JSON");
   render->callback([&action, r] { action = [r] { return bench_render(r->spheres, r->width, r->height, r->analyse, r->json); }; });
 
-  struct HeapArgs {
-    std::string config = "data/lab/heap_taed_scale2.yaml", out = "bench_heap_out", json;
-  };
   auto h = std::make_shared<HeapArgs>();
   auto* heap = bench->add_subcommand("heap", "Time a whole heap test: by default the study's fastest case, 6,000 five-sphere "
                                              "TAED clumps at size scale 2 in the full 191 x 16 x 200 mm box (Table 6.1)");
   heap->add_option("--config", h->config, "Heap config")->capture_default_str();
   heap->add_option("-o,--out", h->out, "Output folder")->capture_default_str();
+  heap->add_option("--scale", h->scale, "Size scale of the particles (overrides heap.scale; the feed mass stays: "
+                                       "--scale 1 is the study's full-size case, 8x the clumps of scale 2)")
+      ->check(CLI::PositiveNumber);
+  heap->add_option("--max-time", h->max_time, "Stop after this much process time [s] (overrides heap.max_time): a "
+                                              "partial run, reported as such with its rate")
+      ->check(CLI::PositiveNumber);
   heap->add_option("--json", h->json, "Write the timing and the result as JSON");
-  heap->callback([&action, h] { action = [h] { return bench_heap(h->config, h->out, h->json); }; });
+  heap->callback([&action, h] { action = [h] { return bench_heap(*h); }; });
 
   pour->callback([&action, p] {
     action = [p] {

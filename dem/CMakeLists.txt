@@ -1,6 +1,5 @@
 add_library(pb_dem STATIC
   src/materials.cpp
-  src/jkr.cpp
   src/scenario.cpp
   src/size_distribution.cpp
   src/scenario/scenario_includes.cpp

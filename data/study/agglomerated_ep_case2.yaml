@@ -22,4 +22,4 @@ interactions:
 shapes:
   BP:          {sphere: 0.367e-3}   # 462.5 µm × 1.587 / 2 (5-sphere clumps in the study)
   TAED:        {sphere: 0.734e-3}   # 925 µm × 1.587 / 2 (5-sphere clumps in the study)
-  agglomerate: {clump: shapes/agglomerate_21.json}   # 21-sphere, 850–1000 µm × 1.587
+  agglomerate: {clump: shapes/agglomerate_7.json}   # 7 spheres (21 in the study: shapegen found 7 distinct), 850–1000 µm × 1.587

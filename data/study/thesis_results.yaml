@@ -19,6 +19,12 @@ ch5:
   sticky_s_n_EP:               {value: 2.58, ref: "§5.9, Fig. 5.20: all surface energies 0.25 J/m², S_n of EP"}
   sticky_cov_EP:               {value: 0.98, ref: "§5.9, Fig. 5.20: all surface energies 0.25 J/m², CoV of EP"}
   angle_BP_deg:                {value: 40.0, ref: "Table 5.1: BP angle of repose (uncoated system)"}
+  angle_uncoated_deg:          {value: 36.0, ref: "§5.8.1, Fig. 5.14: ternary heap angle, uncoated EP (DEM; experiment 36.4)"}
+  angle_coated_deg:            {value: 37.6, ref: "§5.8.1, Fig. 5.14: ternary heap angle, coated EP (DEM; experiment 38.0)"}
+  taed_cov_uncoated:           {value: 0.76, ref: "§5.8.1, Fig. 5.14: TAED front-view CoV before coating the EP"}
+  taed_cov_coated:             {value: 0.74, ref: "§5.8.1, Fig. 5.14: TAED front-view CoV after coating the EP"}
+  discharge_uncoated_s:        {value: 2.22, ref: "§5.8.1: time to empty the funnel, uncoated EP (experiment)"}
+  discharge_coated_s:          {value: 2.32, ref: "§5.8.1: time to empty the funnel, coated EP (experiment)"}
 ch6:
   angle_group1_deg:   {value: 31.2, ref: "Table 6.1: TAED, scaling group 1 (diameter ×1)"}
   angle_group4_deg:   {value: 32.8, ref: "Table 6.1: TAED, scaling group 4 (diameter ×2)"}

@@ -11,7 +11,7 @@ namespace pb::dem {
 void PairBatch::fill_law(const PairLaw& law) {
   for (int c = 0; c < kSize; ++c) {
     E_star[c] = law.E_star, G_star[c] = law.G_star, beta[c] = law.beta, mu[c] = law.mu;
-    root_st_over_sn[c] = law.root_st_over_sn, mu_r[c] = law.mu_r;
+    root_st_over_sn[c] = law.root_st_over_sn, mu_r[c] = law.mu_r, gamma[c] = law.gamma;
   }
   uniform_law = &law;
 }
@@ -20,7 +20,8 @@ namespace {
 
 /// kWall: lanes are element–wall contacts (see hertz_mindlin_wall_batch): the normal is
 /// given, R* and m* are the element's, and the wall takes no torque.
-template <bool kArms, bool kWall = false>
+/// kCohesive: lanes with jkr = 1 take their normal state from the batch (JKR).
+template <bool kArms, bool kWall, bool kCohesive>
 [[gnu::always_inline]] inline int batch_lanes(PairBatch& b, int n, double dt, double overlap_limit) {
   int over = 0;
   for (int c = 0; c < n; ++c) {
@@ -35,21 +36,29 @@ template <bool kArms, bool kWall = false>
       nrm[0] = b.dx[c] * inv, nrm[1] = b.dy[c] * inv, nrm[2] = b.dz[c] * inv;
       delta = b.ri[c] + b.rj[c] - dist;
     }
-    const bool touching = delta > 0.0;
-    const double overlap = touching ? delta : 0.0;
+    const bool jkr = kCohesive && b.jkr[c] != 0.0;
+    const double R_eff = kWall ? b.ri[c] : b.ri[c] * b.rj[c] / (b.ri[c] + b.rj[c]);
+    JkrNormal jn;
+    if constexpr (kCohesive) {
+      jn = jkr_steps(delta, R_eff, b.E_star[c], b.gamma[c], b.jkr_bonded[c] != 0.0, b.jkr_root[c]);  // Hertz lanes: γ = 0, unused
+      b.jkr_root[c] = jn.root;
+    }
+    const bool touching = (jkr & jn.touching) | (!jkr & (delta > 0.0));  // not a select of bools: those do not vectorise
+    const double overlap = touching && !jkr ? delta : 0.0;
     const double li = b.ri[c] - 0.5 * delta, lj = kWall ? 0.0 : b.rj[c] - 0.5 * delta;  // centre → contact point
     // v_rel = (v_i − v_j) − (l_i ω_i + l_j ω_j) × n  (a wall: v_j its velocity, ω_j = 0)
     double ax = li * b.wix[c], ay = li * b.wiy[c], az = li * b.wiz[c];
     if constexpr (!kWall) ax += lj * b.wjx[c], ay += lj * b.wjy[c], az += lj * b.wjz[c];
     const double v[3] = {b.dvx[c] - (ay * nrm[2] - az * nrm[1]), b.dvy[c] - (az * nrm[0] - ax * nrm[2]),
                          b.dvz[c] - (ax * nrm[1] - ay * nrm[0])};
-    const double R_eff = kWall ? b.ri[c] : b.ri[c] * b.rj[c] / (b.ri[c] + b.rj[c]);
     const double m_eff = kWall ? b.mi[c] : b.mi[c] * b.mj[c] / (b.mi[c] + b.mj[c]);
-    const double a = std::sqrt(R_eff * overlap);
-    const double fn_el = 4.0 / 3.0 * b.E_star[c] * a * overlap;  // = 4/3 E* √R* δ^{3/2}
+    const double a_hertz = std::sqrt(R_eff * overlap);
+    const double fel_hertz = 4.0 / 3.0 * b.E_star[c] * a_hertz * overlap;  // = 4/3 E* √R* δ^{3/2}
+    const double a = jkr ? jn.a : a_hertz, fn_el = jkr ? jn.fn_el : fel_hertz;
+    const double f_rep = jkr ? jn.f_rep : -1.0;  // < 0: the friction cap is |F_n| (Hertz)
     double xi[3] = {b.xix[c], b.xiy[c], b.xiz[c]}, ft[3], f_cap;
-    const double fn = contact_normal_tangential<false>(b.E_star[c], b.G_star[c], b.beta[c], b.mu[c],
-                                                       b.root_st_over_sn[c], a, fn_el, fn_el, m_eff, dt, nrm, v, xi, ft, f_cap);
+    const double fn = contact_normal_tangential<kCohesive>(b.E_star[c], b.G_star[c], b.beta[c], b.mu[c],
+                                                           b.root_st_over_sn[c], a, fn_el, f_rep, m_eff, dt, nrm, v, xi, ft, f_cap);
     const double f[3] = {touching ? fn * nrm[0] + ft[0] : 0.0, touching ? fn * nrm[1] + ft[1] : 0.0,
                          touching ? fn * nrm[2] + ft[2] : 0.0};
     b.fx[c] = f[0];
@@ -91,27 +100,29 @@ template <bool kArms, bool kWall = false>
   return over;
 }
 
-PB_VECTOR_CLONES int batch_spheres(PairBatch& b, int n, double dt, double overlap_limit) {
-  return batch_lanes<false>(b, n, dt, overlap_limit);
-}
-PB_VECTOR_CLONES int batch_with_arms(PairBatch& b, int n, double dt, double overlap_limit) {
-  return batch_lanes<true>(b, n, dt, overlap_limit);
-}
-
-PB_VECTOR_CLONES int batch_walls(PairBatch& b, int n, double dt, double overlap_limit) {
-  return batch_lanes<false, true>(b, n, dt, overlap_limit);
-}
-PB_VECTOR_CLONES int batch_walls_with_arms(PairBatch& b, int n, double dt, double overlap_limit) {
-  return batch_lanes<true, true>(b, n, dt, overlap_limit);
-}
+#define PB_BATCH_CLONE(name, arms, wall, cohesive) \
+  PB_VECTOR_CLONES int name(PairBatch& b, int n, double dt, double overlap_limit) { \
+    return batch_lanes<arms, wall, cohesive>(b, n, dt, overlap_limit); \
+  }
+PB_BATCH_CLONE(batch_spheres, false, false, false)
+PB_BATCH_CLONE(batch_with_arms, true, false, false)
+PB_BATCH_CLONE(batch_walls, false, true, false)
+PB_BATCH_CLONE(batch_walls_with_arms, true, true, false)
+PB_BATCH_CLONE(cohesive_spheres, false, false, true)
+PB_BATCH_CLONE(cohesive_with_arms, true, false, true)
+PB_BATCH_CLONE(cohesive_walls, false, true, true)
+PB_BATCH_CLONE(cohesive_walls_with_arms, true, true, true)
+#undef PB_BATCH_CLONE
 
 }  // namespace
 
-int hertz_mindlin_wall_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms) {
+int hertz_mindlin_wall_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms, bool cohesive) {
+  if (cohesive) return arms ? cohesive_walls_with_arms(b, n, dt, overlap_limit) : cohesive_walls(b, n, dt, overlap_limit);
   return arms ? batch_walls_with_arms(b, n, dt, overlap_limit) : batch_walls(b, n, dt, overlap_limit);
 }
 
-int hertz_mindlin_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms) {
+int hertz_mindlin_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms, bool cohesive) {
+  if (cohesive) return arms ? cohesive_with_arms(b, n, dt, overlap_limit) : cohesive_spheres(b, n, dt, overlap_limit);
   return arms ? batch_with_arms(b, n, dt, overlap_limit) : batch_spheres(b, n, dt, overlap_limit);
 }
 

@@ -20,9 +20,12 @@ struct PairBatch {
   // |arm ∓ l n|).
   alignas(64) double capi[kSize], capj[kSize];
   alignas(64) double aix[kSize], aiy[kSize], aiz[kSize], ajx[kSize], ajy[kSize], ajz[kSize], hasi[kSize], hasj[kSize];
-  // in: the law of each lane (E*, G*, β, μ, √(S_t/S_n), μ_r); filled once when all lanes share one.
+  // in: the law of each lane (E*, G*, β, μ, √(S_t/S_n), μ_r, γ); filled once when all lanes share one.
   alignas(64) double E_star[kSize], G_star[kSize], beta[kSize], mu[kSize], root_st_over_sn[kSize], mu_r[kSize];
   const PairLaw* uniform_law = nullptr;  ///< the law filled into every lane, if that was done
+  // in, cohesive batches: jkr = 1 marks a JKR lane (γ > 0), with its bond (1/0) and where
+  // its Newton steps start (jkr_start()); out: its new root √a (jkr_steps()).
+  alignas(64) double jkr[kSize], jkr_bonded[kSize], jkr_root[kSize], gamma[kSize];
   // out: force on i, torques on i and j about their element centres (contact force and
   // rolling friction), the overlap, and whether the pair touches (1/0).
   alignas(64) double fx[kSize], fy[kSize], fz[kSize];
@@ -31,19 +34,27 @@ struct PairBatch {
 
   /// Fills every lane's law arrays with `law` (for batches of one material pair).
   void fill_law(const PairLaw& law);
+  /// Marks lane c a JKR lane (bond and start) or a Hertz one.
+  void set_jkr(int c, bool is_jkr, bool bonded = false, double start = 1.0) {
+    jkr[c] = is_jkr ? 1.0 : 0.0;
+    jkr_bonded[c] = bonded ? 1.0 : 0.0;
+    jkr_root[c] = start;
+  }
 };
 
-/// Evaluates lanes [0, n) of `b` (Hertz–Mindlin, γ = 0 laws only). Lanes that no longer
-/// touch get zero force and torque and a cleared ξ. Returns how many lanes overlap by more
-/// than overlap_limit × the smaller radius. `arms`: some lanes are clump elements (reads
-/// has/arm; without it every lever is the sphere's own l = r − δ/2).
-int hertz_mindlin_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms = true);
+/// Evaluates lanes [0, n) of `b`: Hertz–Mindlin, and with `cohesive` the JKR lanes (jkr = 1)
+/// from their given normal state. Lanes that do not touch get zero force and torque and a
+/// cleared ξ. Returns how many lanes overlap by more than overlap_limit × the smaller
+/// radius. `arms`: some lanes are clump elements (reads has/arm; without it every lever is
+/// the sphere's own l = r − δ/2).
+int hertz_mindlin_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms = true, bool cohesive = false);
 
 /// The same for element–wall contacts (plane and cylinder walls): per lane (dx, dy, dz) is
 /// the unit normal from the wall to the element, rj the centre's distance to the wall, dv
 /// the element's velocity minus the wall's; R* = ri and m* = mi (a wall of infinite radius
 /// and mass); mj, ω_j, capj and the j arm are not read, nor tj written (a wall takes no
 /// torque). The overlap limit is relative to ri.
-int hertz_mindlin_wall_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms = true);
+int hertz_mindlin_wall_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms = true,
+                             bool cohesive = false);
 
 }  // namespace pb::dem

@@ -17,6 +17,27 @@
 
 namespace pb::lab {
 
+namespace {
+
+/// Where the funnel reaches down into the box, it should fit between the front and back walls:
+/// a stem wider than the box crosses the walls' top edges and grains rest on them for ever
+/// (an error); a cone that does holds fewer (a warning).
+void check_funnel_fits_box(const ConfigNode& c, const FunnelSpec& f, const BoxSpec& box) {
+  if (f.outlet_height >= box.height) return;
+  if (f.outlet_diameter > box.depth)
+    c.fail("outlet_diameter", fmt::format("{:.3g} mm is wider than the box depth {:.3g} mm, and the stem reaches into the "
+                                          "box (outlet_height {:.3g} mm < box height {:.3g} mm): grains would rest on the "
+                                          "front and back walls' top edges; narrow the outlet or raise outlet_height",
+                                          f.outlet_diameter * 1e3, box.depth * 1e3, f.outlet_height * 1e3, box.height * 1e3));
+  const double width = 2 * f.radius_at(std::min(box.height, f.top_z()));
+  if (width > box.depth)
+    log::warn("{}: {}: the funnel is {:.3g} mm wide at the box's top ({:.3g} mm), more than the box depth {:.3g} mm: "
+              "grains may rest on the front and back walls' top edges inside it",
+              c.file(), c.path("outlet_height"), width * 1e3, box.height * 1e3, box.depth * 1e3);
+}
+
+}  // namespace
+
 HeapSetup read_heap_setup(const ConfigNode& c, const Scenario& s) {
   c.allow({"box", "funnel", "feed", "feed_height", "feed_region", "scale", "settle", "max_time", "column_width",
            "check_every", "outlet_bin", "segregation"});
@@ -28,6 +49,7 @@ HeapSetup read_heap_setup(const ConfigNode& c, const Scenario& s) {
   h.box_material = dem::material_ref(box, "material", s);
   h.funnel = read_funnel(funnel, h.box);
   h.funnel_material = funnel.has("material") ? dem::material_ref(funnel, "material", s) : h.box_material;
+  if (h.funnel_on) check_funnel_fits_box(funnel, h.funnel, h.box);
   h.feed = read_feed(c, "feed", s);
   h.feed_height = c.positive("feed_height", 0.0);
   if (c.has("feed_region")) {

@@ -8,6 +8,7 @@
 #include "clump_steps.hpp"
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
+#include "pb/core/sphere.hpp"
 #include "pb/shapegen/medial_axis.hpp"
 
 namespace pb::shapegen {
@@ -118,6 +119,10 @@ Clump ClumpBuilder::build(int n) {
   } else {
     spheres = finish(std::move(spheres));
   }
+  // The padding copies and the refinement can leave a sphere inside another: no shape, and
+  // in DEM doubled contacts (the reader drops them too).
+  if (const std::size_t buried = remove_buried_spheres(spheres))
+    log::warn("shape: N={}: {} spheres ended inside others and are left out ({} distinct)", n, buried, spheres.size());
   Clump c;
   c.spheres = std::move(spheres);
   c.properties = sphere_union_mass_properties(c.spheres, m.options.union_cells);

@@ -85,9 +85,9 @@ TEST(ContactLaw, JkrCurveAtSampledPoints) {
   const double dc = jkr_break_overlap(R, p.E_star, gamma);
   ContactHistory h;
   h.bonded = true;
-  ContactKinematics k{{0, 0, 1}, 0.99 * dc, R, 1e-6, Eigen::Vector3d::Zero()};
+  ContactKinematics k{{0, 0, 1}, 0.9999 * dc, R, 1e-6, Eigen::Vector3d::Zero()};
   EXPECT_TRUE(evaluate_contact(p, k, 1e-7, h).active);
-  k.delta = 1.01 * dc;
+  k.delta = 1.0001 * dc;
   EXPECT_FALSE(evaluate_contact(p, k, 1e-7, h).active);
   EXPECT_FALSE(h.bonded);
   k.delta = 0.5 * dc;
@@ -274,6 +274,110 @@ TEST(ContactLaw, WallBatchKernelMatchesEvaluateContact) {
     EXPECT_LT((Eigen::Vector3d(b.tix[c], b.tiy[c], b.tiz[c]) - ti).norm(), 1e-15 * scale) << "lane " << c;
   }
   expect_every_kind_of_lane(tally, over, n);
+}
+
+// JKR lanes in the batch kernels (pairs and walls), mixed with Hertz lanes in one batch,
+// against evaluate_contact(): new bonds, bonded contacts warm-started from their last root
+// (0.5 % off, more than a step moves it), bonded gaps down to δ_c, and bonds that break. The
+// lanes are gathered as the engine gathers them (jkr_start(), set_jkr(), jkr_keep()).
+TEST(ContactLaw, CohesiveBatchKernelsMatchEvaluateContact) {
+  const PairLaw jkr = law(0.2, 0.4), hertz = law(0.0, 0.4);
+  for (bool wall : {false, true}) {
+    std::mt19937_64 rng(wall ? 14 : 13);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    auto vec = [&](double s) { return Eigen::Vector3d(s * u(rng), s * u(rng), s * u(rng)); };
+    auto batch = std::make_unique<PairBatch>();
+    PairBatch& b = *batch;
+    const int n = 48;
+    const double dt = 1e-6;
+    std::vector<ContactHistory> hist(n);
+    std::vector<Eigen::Vector3d> nrm(n), dv(n);
+    std::vector<double> ri(n), rj(n), delta(n), m(n);
+    std::vector<const PairLaw*> lane_law(n);
+    int lanes = 0, bonded_gaps = 0, broken = 0, new_bonds = 0;
+    std::vector<int> lane_of(n, -1);
+    for (int c = 0; c < n; ++c) {
+      ri[c] = 5e-4 * (1 + 0.3 * u(rng)), rj[c] = wall ? 0.0 : 5e-4 * (1 + 0.3 * u(rng)), m[c] = 1e-6 * (1.5 + u(rng));
+      const double R = wall ? ri[c] : ri[c] * rj[c] / (ri[c] + rj[c]);
+      const PairLaw& l = c % 2 ? hertz : jkr;
+      lane_law[c] = &l;
+      const double dc = jkr_break_overlap(R, l.E_star, jkr.gamma);
+      const int kind = (c / 2) % 4;  // JKR lanes: new bond, warm bonded, bonded gap, broken
+      delta[c] = kind == 0 ? 2e-6 * (1.2 + u(rng)) : kind == 1 ? 4e-6 * (1.2 + u(rng)) : kind == 2 ? 0.5 * dc * (1 + 0.9 * u(rng)) : 1.2 * dc;
+      if (c % 2 == 1) delta[c] = 3e-6 * u(rng);  // Hertz lanes, touching or not
+      if (c % 2 == 0 && kind > 0) {
+        hist[c].bonded = true;
+        const double root = std::sqrt(jkr_contact_radius(kind == 3 ? 0.9 * dc : delta[c], R, l.E_star, jkr.gamma));
+        hist[c].jkr_root = static_cast<float>(root * (1 + 0.005 * u(rng)));
+      }
+      if (c % 3) hist[c].xi = vec(1e-7);
+      nrm[c] = vec(1.0).normalized(), dv[c] = vec(c % 4 ? 0.3 : 1e-3);
+      // The gather: a JKR contact apart and not bonded is not a lane.
+      if (c % 2 == 0 && !hist[c].bonded && delta[c] < 0.0) continue;
+      const int k = lanes++;
+      lane_of[c] = k;
+      if (wall) {
+        b.dx[k] = nrm[c].x(), b.dy[k] = nrm[c].y(), b.dz[k] = nrm[c].z(), b.rj[k] = ri[c] - delta[c];
+      } else {
+        const Eigen::Vector3d d = (ri[c] + rj[c] - delta[c]) * nrm[c];
+        b.dx[k] = d.x(), b.dy[k] = d.y(), b.dz[k] = d.z(), b.rj[k] = rj[c];
+        b.mj[k] = m[c];
+      }
+      b.ri[k] = ri[c], b.mi[k] = m[c];
+      b.dvx[k] = dv[c].x(), b.dvy[k] = dv[c].y(), b.dvz[k] = dv[c].z();
+      b.wix[k] = b.wiy[k] = b.wiz[k] = b.wjx[k] = b.wjy[k] = b.wjz[k] = 0.0;
+      b.xix[k] = hist[c].xi.x(), b.xiy[k] = hist[c].xi.y(), b.xiz[k] = hist[c].xi.z();
+      b.capi[k] = b.capj[k] = HUGE_VAL, b.hasi[k] = b.hasj[k] = 0.0;
+      b.E_star[k] = l.E_star, b.G_star[k] = l.G_star, b.beta[k] = l.beta, b.mu[k] = l.mu;
+      b.root_st_over_sn[k] = l.root_st_over_sn, b.mu_r[k] = l.mu_r, b.gamma[k] = l.gamma;
+      if (l.gamma > 0.0)
+        b.set_jkr(k, true, hist[c].bonded, jkr_start(hist[c], R, l.E_star, l.gamma, [&] { return delta[c]; }));
+      else
+        b.set_jkr(k, false);
+    }
+    if (wall)
+      hertz_mindlin_wall_batch(b, lanes, dt, 0.05, false, true);
+    else
+      hertz_mindlin_batch(b, lanes, dt, 0.05, false, true);
+    for (int c = 0; c < n; ++c) {
+      const PairLaw& l = *lane_law[c];
+      const double R = wall ? ri[c] : ri[c] * rj[c] / (ri[c] + rj[c]);
+      const double mass = wall ? m[c] : 0.5 * m[c];
+      // The kernel's lanes see n from the element to i and v_rel = dv (no spin).
+      const ContactKinematics k{nrm[c], delta[c], R, mass, dv[c]};
+      ContactHistory h = hist[c];
+      const ContactResult r = evaluate_contact(l, k, dt, h);
+      const int lane = lane_of[c];
+      if (lane < 0) {
+        EXPECT_FALSE(r.active) << "contact " << c;
+        continue;
+      }
+      ContactHistory kept = hist[c];
+      const bool touching = b.touching[lane] != 0.0;
+      ASSERT_EQ(touching, r.active) << (wall ? "wall " : "pair ") << c;
+      if (l.gamma > 0.0) jkr_keep(kept, touching, b.jkr_root[lane]);
+      EXPECT_EQ(kept.bonded, h.bonded) << "contact " << c;
+      EXPECT_EQ(kept.jkr_root, h.jkr_root) << "contact " << c;
+      const Eigen::Vector3d f(b.fx[lane], b.fy[lane], b.fz[lane]);
+      EXPECT_LT((f - r.force).norm(), 1e-12 * std::max(1e-12, r.force.norm())) << "contact " << c;
+      if (l.gamma == 0.0) continue;
+      const int kind = (c / 2) % 4;
+      new_bonds += kind == 0 && touching;
+      bonded_gaps += kind == 2 && touching && delta[c] < 0.0;
+      broken += kind == 3 && !touching && !h.bonded;
+      // Three Newton steps from the start reach the root; the normal force is the JKR curve.
+      if (touching) {
+        const double a = jkr_contact_radius(delta[c], R, l.E_star, l.gamma);
+        EXPECT_NEAR(static_cast<double>(h.jkr_root) * h.jkr_root / a, 1.0, 1e-6) << "contact " << c;
+        EXPECT_NEAR(f.dot(nrm[c]),
+                    jkr_force(a, R, l.E_star, l.gamma) + 2 * kSqrt5over6 * l.beta * std::sqrt(2 * l.E_star * a * mass) * dv[c].dot(nrm[c]),
+                    1e-9 * (std::abs(f.dot(nrm[c])) + kPi * l.gamma * R)) << "contact " << c;
+      }
+    }
+    EXPECT_GT(new_bonds, 2);
+    EXPECT_GT(bonded_gaps, 2);
+    EXPECT_GT(broken, 2);
+  }
 }
 
 }  // namespace

@@ -268,6 +268,12 @@ TEST(LabCli, ConfigErrorsNameTheKey) {
                                     "  feed: [{shape: bead, material: glass, count: 1}]\n");
   EXPECT_EQ(test::run_cli("heap " + cfg, &err), 1);
   EXPECT_NE(err.find("outlet_diameter: must be smaller than top_diameter"), std::string::npos) << err;
+  // A stem wider than the box reaching into it: grains would rest on the walls' top edges.
+  test::write_text(cfg, kBeads2mm + "heap:\n  box: {width: 0.06, depth: 0.008, height: 0.05, material: perspex}\n"
+                                    "  funnel: {top_diameter: 0.03, outlet_diameter: 0.009, stem_length: 0.005, outlet_height: 0.045}\n"
+                                    "  feed: [{shape: bead, material: glass, count: 1}]\n");
+  EXPECT_EQ(test::run_cli("heap " + cfg, &err), 1);
+  EXPECT_NE(err.find("heap.funnel.outlet_diameter: 9 mm is wider than the box depth 8 mm"), std::string::npos) << err;
   test::write_text(cfg, kBeads2mm + "heap:\n  box: {material: perspex}\n  funnel: false\n"
                                     "  feed: [{shape: bead, material: glass, count: 1}]\n");
   EXPECT_EQ(test::run_cli("heap " + cfg, &err), 1);

@@ -83,6 +83,23 @@ TEST(ScenarioFile, JsonLoadsToo) {
   EXPECT_EQ(load_scenario(dir / "s.json").particles.size(), 1u);
 }
 
+// A clump sphere inside another (a duplicate, a buried one) adds no shape but would double
+// contacts and the contact stiffness: the reader leaves it out.
+TEST(ScenarioFile, ClumpSpheresInsideOthersAreLeftOut) {
+  pb::test::TempDir dir;
+  pb::test::write_text(dir / "s.yaml", R"(time_step: 1e-6
+duration: 0.001
+materials: {m: {density: 1000, shear_modulus: 1e7, poisson: 0.25}}
+interactions: [{pair: [m, m], restitution: 0.5, friction: 0.5}]
+shapes:
+  c: {spheres: [[0, 0, 0, 1e-3], [0, 0, 0, 1e-3], [1.5e-3, 0, 0, 1e-3], [0.2e-3, 0, 0, 0.5e-3], [1.5e-3, 0, 0, 1e-3]]}
+particles: [{shape: c, material: m, position: [0, 0, 0]}]
+)");
+  const Scenario s = load_scenario(dir / "s.yaml");
+  ASSERT_EQ(s.shapes.size(), 1u);
+  EXPECT_EQ(s.shapes[0].spheres.size(), 2u);
+}
+
 TEST(ScenarioFile, BadInputNamesFileAndKey) {
   pb::test::TempDir dir;
   expect_error(dir, replace(kGood, "seed: 3", "seed: 3\ncolour: red"), "colour: unknown key");

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "pb/core/sphere.hpp"
+
 #include <Eigen/Geometry>
 
 #include "pb/shapegen/clump_io.hpp"
@@ -42,7 +44,10 @@ TEST_P(TestGrain, QualityTargetsAtTenAndThirtySpheres) {
   const auto& mp = b.mesh_properties();
   for (auto [n, iou] : {std::pair{10, 0.90}, std::pair{30, 0.95}}) {
     const Clump c = b.build(n);
-    ASSERT_EQ(static_cast<int>(c.spheres.size()), n);
+    // At most n: a sphere the fit left inside another is dropped (it adds no shape).
+    ASSERT_LE(static_cast<int>(c.spheres.size()), n);
+    std::vector<pb::Sphere> copy = c.spheres;
+    EXPECT_EQ(pb::remove_buried_spheres(copy), 0u);
     EXPECT_GE(c.quality.iou, iou) << GetParam() << " N=" << n;
     EXPECT_NEAR(c.properties.volume / mp.volume, 1.0, 0.01);
     EXPECT_LT((c.properties.centroid - mp.centroid).norm(), 0.01 * b.equivalent_diameter());

@@ -1,16 +1,18 @@
-# Ch. 5 ternary heap, quick: 0.5 g in a 60 × 8 × 50 mm box at diameter scale 1.587, EP
-# enriched to 10 wt % (84 / 6 / 10) so a small heap holds some tens of EP granules.
+# Ch. 5 ternary heap, quick: 1 g in a 60 × 8 × 30 mm box at diameter scale 1.587, EP enriched
+# to 10 wt % (84 / 6 / 10) so a small heap holds about 80 EP and 40 TAED granules. The funnel
+# stem ends at the box's top edge and is narrower than the box depth (a wider one would cross
+# the front and back walls' top edges, and grains would rest on them).
 include: ../ternary_bp_taed_ep.yaml
 seed: 1
 time_step: {rayleigh_fraction: 0.25}
 heap:
   scale: 1.587
-  box: {width: 0.060, depth: 0.008, height: 0.050, material: perspex}
-  funnel: {top_diameter: 0.030, outlet_diameter: 0.009, half_angle: 30, stem_length: 0.005, outlet_height: 0.045, material: perspex}
+  box: {width: 0.060, depth: 0.008, height: 0.030, material: perspex}
+  funnel: {top_diameter: 0.030, outlet_diameter: 0.0075, half_angle: 30, stem_length: 0.004, outlet_height: 0.026, material: perspex}
   feed:
-    - {shape: BP,   material: BP,   mass_rate: 0.004, total_mass: 0.00042}
-    - {shape: TAED, material: TAED, mass_rate: 0.0003, total_mass: 0.00003}
-    - {shape: EP,   material: EP,   mass_rate: 0.0005, total_mass: 0.00005}
+    - {shape: BP,   material: BP,   mass_rate: 0.004, total_mass: 0.00084}
+    - {shape: TAED, material: TAED, mass_rate: 0.0003, total_mass: 0.00006}
+    - {shape: EP,   material: EP,   mass_rate: 0.0005, total_mass: 0.00010}
   settle: {speed: 0.005, time: 0.1}
   max_time: 3
   segregation:

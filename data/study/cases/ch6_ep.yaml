@@ -10,4 +10,4 @@ variants:
 compare:
   - {label: "EP front-view CoV cut by agglomeration (1 − agglomerated/round)", variant: ep_agglomerated, reduction_from: ep_round, ours: heap.segregation.front_view.materials.agglomerate.cov, reference_ours: heap.segregation.front_view.materials.EP.cov, thesis: ep_cov_reduction_agglomerated}
 notes:
-  - "Quick mode enriches EP to 10 wt % so a small heap holds some tens of EP granules."
+  - "Quick mode: 1 g in a 60 × 8 × 30 mm box, EP enriched to 10 wt % so a small heap holds about 80 EP granules."

@@ -1,14 +1,14 @@
-# Ch. 6 agglomerated EP, case 1, quick: 0.5 g in a 60 × 8 × 50 mm box, EP enriched to 10 wt %.
+# Ch. 6 agglomerated EP, case 1, quick: 1 g in a 60 × 8 × 30 mm box, EP enriched to 10 wt %.
 include: ../agglomerated_ep_case1.yaml
 seed: 1
 time_step: {rayleigh_fraction: 0.25}
 heap:
-  box: {width: 0.060, depth: 0.008, height: 0.050, material: perspex}
-  funnel: {top_diameter: 0.030, outlet_diameter: 0.009, half_angle: 30, stem_length: 0.005, outlet_height: 0.045, material: perspex}
+  box: {width: 0.060, depth: 0.008, height: 0.030, material: perspex}
+  funnel: {top_diameter: 0.030, outlet_diameter: 0.0075, half_angle: 30, stem_length: 0.004, outlet_height: 0.026, material: perspex}
   feed:
-    - {shape: BP,   material: BP,   mass_rate: 0.004, total_mass: 0.00042}
-    - {shape: TAED, material: TAED, mass_rate: 0.0003, total_mass: 0.00003}
-    - {shape: EP, material: EP, mass_rate: 0.0005, total_mass: 0.00005}
+    - {shape: BP,   material: BP,   mass_rate: 0.004, total_mass: 0.00084}
+    - {shape: TAED, material: TAED, mass_rate: 0.0003, total_mass: 0.00006}
+    - {shape: EP, material: EP, mass_rate: 0.0005, total_mass: 0.00010}
   settle: {speed: 0.005, time: 0.1}
   max_time: 3
   segregation:

@@ -260,30 +260,28 @@ struct Simulation::Impl {
     }
   };
   void collect_pairs(int begin, int end, std::vector<PairRef>& out) const;
-  void add_pair_contact(int i, int j, const Eigen::Vector3d& f, const Eigen::Vector3d& nxf, const Eigen::Vector3d& n,
-                        double li, double lj, double fn, const PairLaw& law, Sink& sink) const;
-  void pair_contact(int i, int k, Sink& sink);
   void pair_contacts(const std::vector<PairRef>& pairs, Sink& sink, PairBatch& pb, const PairLaw* uniform);
 
   /// Wall contacts waiting for the wall kernel (see hertz_mindlin_wall_batch): lanes of
   /// element i, the wall's unit normal towards it, the centre's distance to the wall, the
-  /// wall's velocity, the pair law and the spring ξ; `tag` says where ξ goes back. The law
-  /// goes per lane (wall materials differ from the particles'); `arms`: some lanes may be
-  /// clump elements.
+  /// wall's velocity, the pair law, the spring ξ and, for a JKR law, the normal state;
+  /// `tag` says where the history goes back. The law goes per lane (wall materials differ
+  /// from the particles'); `arms`: some lanes may be clump elements; `cohesive`: some lanes
+  /// are JKR.
   struct WallLanes {
     WallLanes(PairBatch& batch, bool has_arms) : pb(&batch), arms(has_arms) { batch.uniform_law = nullptr; }
     PairBatch* pb;
     bool arms;
+    bool cohesive = false;
     int n = 0;
     int lane_i[PairBatch::kSize];
     long tag[PairBatch::kSize];
+    ContactHistory history[PairBatch::kSize];  ///< ξ is the kernel's; the JKR bond and its root
   };
   void build_plane_candidates();
   void list_wall_elements();
-  bool wall_contact(int i, const Eigen::Vector3d& n, double delta, const Eigen::Vector3d& wall_v, const PairLaw& law,
-                    ContactHistory& h, Eigen::Vector3d& fi, Eigen::Vector3d& ti, Sink& sink) const;
   void add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d& normal, double gap, const Eigen::Vector3d& wall_v,
-                     const PairLaw& law, const Eigen::Vector3d& xi, long tag) const;
+                     const PairLaw& law, const ContactHistory& h, long tag) const;
   template <class Done>
   void flush_wall_lanes(WallLanes& w, Sink& sink, Done&& done) const;
   void plane_contacts(int begin, int end, Sink& sink, PairBatch& pb);
@@ -316,12 +314,6 @@ struct Simulation::Impl {
   }
 
   // ---- forces ------------------------------------------------------------------------
-  /// Distance from the body's centre to the contact point on element k at `lever` (element
-  /// centre to contact point) along −n: no square root for a plain sphere.
-  double body_lever(int k, double lever, const Eigen::Vector3d& n) const {
-    return elem_has_arm[k] ? (elem_arm[k] - lever * n).norm() : lever;
-  }
-
   /// Calls sphere(lo, hi) for the parts of the sphere runs among the bodies [blo, bhi) and
   /// general(i) for each other body among them.
   template <class SphereFn, class GeneralFn>

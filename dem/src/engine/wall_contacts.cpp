@@ -1,6 +1,6 @@
 // Particle–wall contacts: planes and cylinders (analytic) and triangle meshes (faces, edges
-// and vertices), Hertz–Mindlin ones through the wall kernel, JKR ones one by one; and the
-// walls each element may reach, found at each neighbour-list build.
+// and vertices), through the wall kernel; and the walls each element may reach, found at
+// each neighbour-list build.
 #include <algorithm>
 
 #include "engine_state.hpp"
@@ -40,29 +40,20 @@ void Simulation::Impl::list_wall_elements() {
       wall_elements.push_back(i);
 }
 
-/// One contact between element i and a wall (plane, cylinder or mesh triangle) moving at
-/// `wall_v`; n points from the wall to i. Adds to fi/ti; false if not in contact.
-bool Simulation::Impl::wall_contact(int i, const Eigen::Vector3d& n, double delta, const Eigen::Vector3d& wall_v, const PairLaw& law,
-                                    ContactHistory& h, Eigen::Vector3d& fi, Eigen::Vector3d& ti, Sink& sink) const {
-  const ElementPos& pi = xr[i];
-  const ElementKin& ki = kin[i];
-  const double li = pi.r - 0.5 * delta;
-  const ContactKinematics k{n, delta, pi.r, ki.m, ki.v - li * ki.w.cross(n) - wall_v};
-  const ContactResult c = evaluate_contact(law, k, dt, h);
-  if (!c.active) return false;
-  ++sink.contacts;
-  sink.overlap(delta, pi.r);
-  fi += c.force;
-  ti -= li * n.cross(c.force);
-  if (law.mu_r > 0.0)
-    ti += rolling_torque(law.mu_r, c.fn_magnitude, body_lever(i, li, n), spin_direction(ki.w), ki.roll_cap);
-  return true;
-}
-
+/// Adds element i's contact with a wall to the waiting lanes. The callers have left out
+/// contacts that are apart (for JKR: apart and not bonded).
 void Simulation::Impl::add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d& normal, double gap, const Eigen::Vector3d& wall_v,
-                                     const PairLaw& law, const Eigen::Vector3d& xi, long tag) const {
+                                     const PairLaw& law, const ContactHistory& h, long tag) const {
   PairBatch& pb = *w.pb;
   const int n = w.n++;
+  if (law.gamma > 0.0) {
+    pb.set_jkr(n, true, h.bonded, jkr_start(h, xr[i].r, law.E_star, law.gamma, [&] { return xr[i].r - gap; }));
+    w.cohesive = true;
+  } else {
+    pb.set_jkr(n, false);
+  }
+  w.history[n] = h;
+  const Eigen::Vector3d& xi = h.xi;
   const ElementKin& ki = kin[i];
   w.lane_i[n] = i;
   w.tag[n] = tag;
@@ -78,36 +69,39 @@ void Simulation::Impl::add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d&
     if (elem_has_arm[i]) pb.aix[n] = elem_arm[i].x(), pb.aiy[n] = elem_arm[i].y(), pb.aiz[n] = elem_arm[i].z();
   }
   pb.E_star[n] = law.E_star, pb.G_star[n] = law.G_star, pb.beta[n] = law.beta, pb.mu[n] = law.mu;
-  pb.root_st_over_sn[n] = law.root_st_over_sn, pb.mu_r[n] = law.mu_r;
+  pb.root_st_over_sn[n] = law.root_st_over_sn, pb.mu_r[n] = law.mu_r, pb.gamma[n] = law.gamma;
 }
 
-/// Evaluates the waiting lanes, hands each lane's ξ and contact state to
-/// done(tag, i, ξ, touching), and adds the forces and torques to the sums in lane order.
+/// Evaluates the waiting lanes, hands each lane's history (ξ updated) and contact state to
+/// done(tag, i, history, touching), and adds the forces and torques to the sums in lane order.
 template <class Done>
 void Simulation::Impl::flush_wall_lanes(WallLanes& w, Sink& sink, Done&& done) const {
   PairBatch& pb = *w.pb;
-  if (hertz_mindlin_wall_batch(pb, w.n, dt, sink.limit, w.arms) > 0)
+  if (hertz_mindlin_wall_batch(pb, w.n, dt, sink.limit, w.arms, w.cohesive) > 0)
     for (int c = 0; c < w.n; ++c)
       if (pb.touching[c] != 0.0) sink.overlap(pb.delta[c], pb.ri[c]);
   for (int c = 0; c < w.n; ++c) {
     const int i = w.lane_i[c];
     const bool touching = pb.touching[c] != 0.0;
-    done(w.tag[c], i, Eigen::Vector3d(pb.xix[c], pb.xiy[c], pb.xiz[c]), touching);
+    if (w.cohesive && pb.jkr[c] != 0.0) jkr_keep(w.history[c], touching, pb.jkr_root[c]);
+    w.history[c].xi = {pb.xix[c], pb.xiy[c], pb.xiz[c]};
+    done(w.tag[c], i, w.history[c], touching);
     if (!touching) continue;
     ++sink.contacts;
     sink.F[i] += Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
     sink.T[i] += Eigen::Vector3d(pb.tix[c], pb.tiy[c], pb.tiz[c]);
   }
   w.n = 0;
+  w.cohesive = false;
 }
 
-/// Plane and cylinder wall contacts of the wall elements in [begin, end): Hertz–Mindlin
-/// contacts through the wall kernel, JKR ones one by one (wall_contact).
+/// Plane and cylinder wall contacts of the wall elements in [begin, end), through the wall
+/// kernel.
 void Simulation::Impl::plane_contacts(int begin, int end, Sink& sink, PairBatch& pb) {
   if (planes.empty()) return;
   WallLanes w(pb, !general_bodies.empty());
-  auto done = [&](long slot, int, const Eigen::Vector3d& xi, bool touching) {
-    plane_history[slot].xi = xi;
+  auto done = [&](long slot, int, const ContactHistory& h, bool touching) {
+    plane_history[slot] = h;
     plane_active[slot] = touching;
   };
   for (auto it = std::lower_bound(wall_elements.begin(), wall_elements.end(), begin);
@@ -129,13 +123,7 @@ void Simulation::Impl::plane_contacts(int begin, int end, Sink& sink, PairBatch&
           continue;
         }
       }
-      if (law.gamma > 0.0) {
-        ContactHistory& h = plane_history[slot];
-        const bool in = wall_contact(i, normal, delta, plane_velocity[p], law, h, sink.F[i], sink.T[i], sink);
-        plane_active[slot] = in || h.bonded;
-        continue;
-      }
-      add_wall_lane(w, i, normal, gap, plane_velocity[p], law, plane_history[slot].xi, static_cast<long>(slot));
+      add_wall_lane(w, i, normal, gap, plane_velocity[p], law, plane_history[slot], static_cast<long>(slot));
       if (w.n == PairBatch::kSize) flush_wall_lanes(w, sink, done);
     }
   }
@@ -161,16 +149,16 @@ Eigen::Vector3d rotated_into_plane(const Eigen::Vector3d& xi, const Eigen::Vecto
 }  // namespace
 
 /// Triangle-mesh wall contacts of the wall elements in [begin, end): the touched faces,
-/// edges and vertices (resolve_mesh_touches), Hertz–Mindlin contacts through the wall
-/// kernel, JKR ones one by one; each element's contact memory rebuilt from the touching ones.
+/// edges and vertices (resolve_mesh_touches), through the wall kernel; each element's
+/// contact memory rebuilt from the touching ones.
 void Simulation::Impl::mesh_contacts(int begin, int end, Sink& sink, PairBatch& pb, std::vector<MeshTouch>& touches,
                                      std::vector<MeshContactMemory>& old) {
   if (meshes.empty()) return;
   WallLanes w(pb, !general_bodies.empty());
   std::vector<char> inherited;  // per old memory: continued by a touch this step
   std::vector<int> same;        // per touch: the old memory of its own triangle, or −1
-  auto done = [&](long key, int i, const Eigen::Vector3d& xi, bool touching) {
-    if (touching) mesh_memory[i].push_back({key, ContactHistory{xi, false}});
+  auto done = [&](long key, int i, const ContactHistory& h, bool touching) {
+    if (touching) mesh_memory[i].push_back({key, h});
   };
   for (auto it = std::lower_bound(wall_elements.begin(), wall_elements.end(), begin);
        it != wall_elements.end() && *it < end; ++it) {
@@ -216,12 +204,7 @@ void Simulation::Impl::mesh_contacts(int begin, int end, Sink& sink, PairBatch& 
           }
         const double delta = pi.r - tch.distance;
         if (contact_apart(delta, law) && !h.bonded) continue;
-        if (law.gamma > 0.0) {
-          if (wall_contact(i, n, delta, mesh_velocity[m], law, h, sink.F[i], sink.T[i], sink))
-            mesh_memory[i].push_back({key, h});
-          continue;
-        }
-        add_wall_lane(w, i, n, tch.distance, mesh_velocity[m], law, h.xi, key);
+        add_wall_lane(w, i, n, tch.distance, mesh_velocity[m], law, h, key);
         if (w.n == PairBatch::kSize) flush_wall_lanes(w, sink, done);
       }
     }

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include "pb/core/error.hpp"
+#include "pb/core/log.hpp"
+#include "pb/core/sphere.hpp"
 #include "scenario_sections.hpp"
 
 namespace pb::dem {
@@ -64,10 +66,15 @@ void read_shapes(const ConfigNode& root, Scenario& s) {
       const double r = n.number("sphere");
       if (!(r > 0)) n.fail("sphere", "radius must be > 0");
       s.shapes.push_back(sphere_shape(name, r));
-    } else if (n.has("clump")) {
-      s.shapes.push_back(clump_shape(name, clump_file_spheres(n.need("clump"), n.file_path("clump"))));
     } else {
-      s.shapes.push_back(clump_shape(name, sphere_list(n.need("spheres"))));
+      std::vector<Sphere> spheres = n.has("clump") ? clump_file_spheres(n.need("clump"), n.file_path("clump"))
+                                                   : sphere_list(n.need("spheres"));
+      const std::size_t all = spheres.size();
+      if (const std::size_t buried = remove_buried_spheres(spheres))
+        log::warn("{}: {}: {} of the clump's {} spheres lie inside another one (duplicates?) and are left out: they "
+                  "would double contacts and the contact stiffness, not add shape",
+                  n.file(), n.path(n.has("clump") ? "clump" : "spheres"), buried, all);
+      s.shapes.push_back(clump_shape(name, spheres));
     }
   }
 }

@@ -82,9 +82,47 @@ inline double jkr_break_overlap(double R_eff, double E_star, double gamma) {
   return jkr_overlap(jkr_break_radius(R_eff, E_star, gamma), R_eff, E_star, gamma);
 }
 
-/// Contact radius a(δ) on the stable branch (a >= a_c), by Newton's method from the larger
-/// of the Hertz radius and a_c. δ must be >= δ_c.
-double jkr_contact_radius(double delta, double R_eff, double E_star, double gamma);
+/// √a of a JKR contact: the largest root of h(s) = s⁴ − cR* s − δR* (δ = a²/R* − c√a,
+/// c = √(4πγ/E*)), by Newton's method from `start` (0: cold). h is convex for s > 0, so from
+/// any point right of the root the steps fall to it monotonically, and from a point left of
+/// it but right of h's minimum (h'(s) > 0) the first step lands right of it. A cold start is
+/// s₀ = k + (δ⁺R*)^{1/4}, k = (cR*)^{1/3}: h(s₀) >= 0 (in u = s/k, h/k⁴ = u⁴ − u − D with
+/// D = δR*/k⁴). A warm start (the last step's root) needs two or three steps.
+inline double jkr_root(double dR, double cR, double start) {
+  double s = start;
+  if (!(4.0 * s * s * s > cR)) s = std::cbrt(cR) + std::sqrt(std::sqrt(std::max(dR, 0.0)));
+  for (int it = 0; it < 60; ++it) {
+    const double s3 = s * s * s;
+    const double step = (s3 * s - cR * s - dR) / (4.0 * s3 - cR);
+    s -= step;
+    if (!(std::abs(step) > 1e-15 * s)) break;
+  }
+  return s;
+}
+
+/// c = √(4πγ/E*), and cR*: the JKR term of h(s) above.
+inline double jkr_c(double E_star, double gamma) { return std::sqrt(4.0 * std::numbers::pi * gamma / E_star); }
+inline double jkr_cR(double R_eff, double E_star, double gamma) { return jkr_c(E_star, gamma) * R_eff; }
+
+/// Contact radius a(δ) on the stable branch (a >= a_c), from a cold start. δ must be >= δ_c.
+inline double jkr_contact_radius(double delta, double R_eff, double E_star, double gamma) {
+  const double s = jkr_root(delta * R_eff, jkr_cR(R_eff, E_star, gamma), 0.0);
+  return s * s;
+}
+
+/// The break point in the universal form D_c = δ_c R*/k⁴ (k = (cR*)^{1/3}): with
+/// a_c = u_c² k² with u_c⁶ = 9/8 (3/4 − 1/√2) by jkr_break_radius(), D_c = u_c⁴ − u_c ≈ −0.4708.
+inline const double kJkrBreakD = [] {
+  const double u = std::pow(9.0 / 8.0 * (0.75 - 1.0 / std::sqrt(2.0)), 1.0 / 6.0);
+  return u * u * u * u - u;
+}();
+
+/// Whether δ is below the break point δ_c, without a cube root: δR* < D_c k⁴ ⟺
+/// (δR*)³ < D_c³ (cR*)⁴.
+inline bool jkr_broken(double dR, double cR) {
+  const double cR2 = cR * cR;
+  return dR * dR * dR < kJkrBreakD * kJkrBreakD * kJkrBreakD * (cR2 * cR2);
+}
 
 /// Whether a contact at overlap δ (negative: gap) is apart: a JKR bond forms at δ >= 0 (a
 /// sphere placed exactly touching sticks), a Hertz contact needs δ > 0.
@@ -94,9 +132,55 @@ inline bool contact_apart(double delta, const PairLaw& law) { return law.gamma >
 struct ContactHistory {
   Eigen::Vector3d xi = Eigen::Vector3d::Zero();  ///< tangential spring displacement [m]
   bool bonded = false;                           ///< JKR contact formed and not yet broken
+  float jkr_root = 0.0f;                         ///< JKR: √a of the last step, the next solve's start
 };
 
-/// Kinematics of one contact, seen from body i (the other is j or a wall).
+/// The normal state of a JKR contact at overlap δ: touching while bonded (the bond forms at
+/// δ >= 0) and not broken (δ >= δ_c); the root s = √a after three Newton steps from `start`
+/// (the last step's root, or for a new bond the full solve: the root moves little in a
+/// step, so three keep it converged), the contact radius a = s², the elastic force (thesis eq. 3.23,
+/// 4√(πγE*) = 2E*c) and its repulsive part 4E*a³/3R* (the friction cap). Branch-free: the
+/// batch kernel's lanes run it; the caller clears the history when not touching.
+struct JkrNormal {
+  bool touching = false;
+  double a = 0.0, fn_el = 0.0, f_rep = 0.0, root = 0.0;
+};
+[[gnu::always_inline]] inline JkrNormal jkr_steps(double delta, double R_eff, double E_star, double gamma, bool bonded,
+                                                  double start) {
+  const double c = jkr_c(E_star, gamma), cR = c * R_eff, dR = delta * R_eff;
+  // Three steps written out, and the state below in arithmetic: no loop or branch in a lane.
+  double s = start, s3 = s * s * s;
+  s -= (s3 * s - cR * s - dR) / (4.0 * s3 - cR);
+  s3 = s * s * s;
+  s -= (s3 * s - cR * s - dR) / (4.0 * s3 - cR);
+  s3 = s * s * s;
+  s -= (s3 * s - cR * s - dR) / (4.0 * s3 - cR);
+  s3 = s * s * s;
+  const double f_rep = 4.0 * E_star * (s3 * s3) / (3.0 * R_eff);
+  const double held = (bonded ? 1.0 : 0.0) + (delta >= 0.0 ? 1.0 : 0.0), intact = jkr_broken(dR, cR) ? 0.0 : 1.0;
+  const bool touching = held * intact > 0.0;
+  return {touching, s * s, f_rep - 2.0 * E_star * c * s3, f_rep, s};
+}
+
+/// Where a contact's solve starts: the last root of a bonded contact, else the full solve
+/// from a cold start (a new bond; its overlap is needed only then).
+template <class Overlap>
+double jkr_start(const ContactHistory& h, double R_eff, double E_star, double gamma, Overlap&& overlap) {
+  if (h.bonded && h.jkr_root > 0.0f) return h.jkr_root;
+  return jkr_root(overlap() * R_eff, jkr_cR(R_eff, E_star, gamma), 0.0);
+}
+
+/// The history after a step: bonded with the new root while touching, cleared otherwise
+/// (ξ is the tangential law's).
+inline void jkr_keep(ContactHistory& h, bool touching, double root) {
+  if (!touching) {
+    h = ContactHistory{};
+    return;
+  }
+  h.bonded = true;
+  h.jkr_root = root > 0.0 && root < 1e30 ? static_cast<float>(root) : 0.0f;  // else the next step starts cold
+}
+
 struct ContactKinematics {
   Eigen::Vector3d n;      ///< unit normal, from j towards i
   double delta;           ///< overlap [m] (negative: gap)
@@ -118,7 +202,7 @@ struct ContactResult {
 ///    of impact speed;
 ///  - tangential: the spring ξ is rotated into the current contact plane keeping its length,
 ///    then ξ += v_t dt; F_t = −S_t ξ + 2√(5/6) β √(S_t m*) v_t, S_t = 8G* a, capped at μ F_cap
-///    (F_cap = |F_n|, or for JKR the repulsive part 4E*a³/3R*), with ξ reset to the cap.
+///    (F_cap = |F_n|, or for JKR the repulsive part f_rep = 4E*a³/3R*), with ξ reset to the cap.
 /// Plain doubles and selects instead of branches, so that the engine's batch loop vectorises
 /// it; evaluate_contact() uses the same code for single contacts. Returns F_n (signed along
 /// n); writes F_t, ξ and F_cap (the |F_n| rolling friction uses).
@@ -149,7 +233,7 @@ template <bool kJkr>
     ft[d] = -st * xi[d] + ct * vt[d];
     ft2 += ft[d] * ft[d];
   }
-  f_cap = kJkr ? f_rep : std::abs(fn);
+  f_cap = kJkr && f_rep >= 0.0 ? f_rep : std::abs(fn);  // kJkr lanes with f_rep < 0 are Hertz (batches)
   const double cap = mu * f_cap;
   const bool slide = ft2 > cap * cap;
   const double scale = slide ? cap / std::sqrt(ft2) : 1.0;
@@ -169,16 +253,16 @@ template <bool kJkr>
   const double n[3] = {k.n.x(), k.n.y(), k.n.z()}, v[3] = {k.v_rel.x(), k.v_rel.y(), k.v_rel.z()};
   double ft[3], fn;
   if (law.gamma > 0.0) {
-    const double delta_c = jkr_break_overlap(k.R_eff, law.E_star, law.gamma);
-    if (k.delta >= 0.0) history.bonded = true;
-    if (!history.bonded || k.delta < delta_c) {
+    if (!history.bonded && k.delta < 0.0) {  // apart
       history = ContactHistory{};
       return out;
     }
-    const double a = jkr_contact_radius(k.delta, k.R_eff, law.E_star, law.gamma);
-    const double f_rep = 4.0 * law.E_star * a * a * a / (3.0 * k.R_eff);
-    fn = contact_normal_tangential<true>(law.E_star, law.G_star, law.beta, law.mu, law.root_st_over_sn, a, jkr_force(a, k.R_eff, law.E_star, law.gamma), f_rep, k.m_eff, dt, n,
-                                         v, history.xi.data(), ft, out.fn_magnitude);
+    const double start = jkr_start(history, k.R_eff, law.E_star, law.gamma, [&] { return k.delta; });
+    const JkrNormal j = jkr_steps(k.delta, k.R_eff, law.E_star, law.gamma, history.bonded, start);
+    jkr_keep(history, j.touching, j.root);
+    if (!j.touching) return out;
+    fn = contact_normal_tangential<true>(law.E_star, law.G_star, law.beta, law.mu, law.root_st_over_sn, j.a, j.fn_el,
+                                         j.f_rep, k.m_eff, dt, n, v, history.xi.data(), ft, out.fn_magnitude);
   } else {
     if (k.delta <= 0.0) {
       history = ContactHistory{};
