@@ -29,7 +29,7 @@ void add_calibrate_command(CLI::App& app, Action& action) {
       "\nConfig choices (docs/calibration.md):\n  method.strategy: surrogate (default), direct\n"
       "  method.algorithm: LN_BOBYQA (default), LN_COBYLA, LN_SBPLX, LN_NELDERMEAD, GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, "
       "G_MLSL_LDS (with method.local_algorithm)\n  targets[].quantity, by test:\n";
-  for (const char* test : {"heap", "pack", "drop", "discharge"}) {
+  for (const char* test : {"heap", "pack", "drop", "discharge", "drum"}) {
     std::string q;
     for (const auto& info : calibrate::quantities_of(test)) q += (q.empty() ? "" : ", ") + info.name + " [" + info.unit + "]";
     choices += fmt::format("    {}: {}\n", test, q);

@@ -1,4 +1,4 @@
-// powderbench heap|pack|drop|discharge|vibrate CONFIG — the virtual lab tests; and
+// powderbench heap|pack|drop|discharge|vibrate|drum CONFIG — the virtual lab tests; and
 // powderbench geometry — the heap box and funnel as STL.
 #include <fmt/format.h>
 
@@ -21,6 +21,9 @@ const char* describe(const std::string& kind) {
   if (kind == "pack") return "Pour into a cylinder; bulk density and solid fraction in a core region and over the filled volume";
   if (kind == "drop") return "Drop one particle on a plate; measured restitution (rebound/impact speed) and rebound height";
   if (kind == "discharge") return "Fill the funnel behind a gate, open it; discharge time and mass flow rate";
+  if (kind == "drum")
+    return "Fill a horizontal drum while still, then turn it at rpm; the dynamic angle of repose of the free surface in "
+           "steady rotation and each material's radial and axial segregation per sample";
   return "Continue from a heap state with sinusoidal vibration of the box; snapshots at given times";
 }
 
@@ -44,7 +47,7 @@ void print_sweep(const nlohmann::json& sw) {
     const auto& res = row["result"].contains("mean") ? row["result"]["mean"] : row["result"];
     std::string line = "  " + row["parameters"].dump();
     for (const char* key : {"angle_of_repose_deg", "angle_of_repose_fit_deg", "bulk_density", "solid_fraction_core",
-                            "restitution", "discharge_time"})
+                            "restitution", "discharge_time", "dynamic_angle_deg"})
       if (res.contains(key) && res[key].is_number()) line += fmt::format("  {} {:.4g}", key, res[key].get<double>());
     log::info("{}", line);
   }
@@ -74,7 +77,7 @@ void add_lab_commands(CLI::App& app, Action& action) {
     cmd->add_option("--seed-offset", a->seed_offset, "Added to the config's seed")->check(CLI::NonNegativeNumber)->capture_default_str();
     cmd->add_option("--threads", a->threads, "OpenMP threads (default: the cores this process may use: affinity mask and cgroup CPU quota; OMP_NUM_THREADS overrides)")->check(CLI::Range(0, 1024));
     cmd->add_flag("--no-progress", a->no_progress, "No progress line");
-    if (kind == "heap" || kind == "pack") {
+    if (kind == "heap" || kind == "pack" || kind == "drum") {
       cmd->add_flag("--resume", a->resume, "Continue the run in the output folder from its checkpoint, bit for bit "
                                           "(same CONFIG; max_time may be raised)");
       cmd->add_option("--checkpoint-every", a->checkpoint_every, "Checkpoint interval [s of simulated time]; 0: off")
@@ -112,7 +115,7 @@ void add_lab_commands(CLI::App& app, Action& action) {
         if (a->replicates > 1) {
           log::info("{}: {} replicates; summary in {}", kind, a->replicates, (*rc.out_dir / (kind + "_replicates.json")).string());
           for (const char* key : {"angle_of_repose_deg", "bulk_density", "bulk_density_core", "restitution",
-                                  "discharge_time", "mass_flow_rate"})
+                                  "discharge_time", "mass_flow_rate", "dynamic_angle_deg"})
             if (r["mean"].contains(key))
               log::info("  {:<22} {:.4g} ± {:.2g}", key, r["mean"][key].get<double>(), r["std"][key].get<double>());
         }

@@ -1,4 +1,4 @@
-# The virtual lab tests (heap, pack, drop, discharge, vibrate) on top of the engine: typed
+# The virtual lab tests (heap, pack, drop, discharge, vibrate, drum) on top of the engine: typed
 # set-ups and results, parameter sets and sweeps, runs with or without files.
 add_library(pb_lab STATIC
   src/heap_profile.cpp
@@ -17,6 +17,7 @@ add_library(pb_lab STATIC
   src/drop.cpp
   src/discharge.cpp
   src/vibrate.cpp
+  src/drum.cpp
   src/lab_tests.cpp
   src/measure_file.cpp
   src/segregation_setup.cpp

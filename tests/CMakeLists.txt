@@ -19,6 +19,7 @@ add_executable(pb_dem_tests
   dem/impact_test.cpp
   dem/contact_law_test.cpp
   dem/rotation_test.cpp
+  dem/rotating_wall_test.cpp
   dem/scenario_physics_test.cpp
   dem/engine_test.cpp
   dem/checkpoint_test.cpp
@@ -28,7 +29,8 @@ add_executable(pb_dem_tests
   dem/scenario_file_test.cpp
   dem/cli_run_test.cpp
   dem/lab_measure_test.cpp
-  dem/lab_cli_test.cpp)
+  dem/lab_cli_test.cpp
+  dem/drum_cli_test.cpp)
 target_include_directories(pb_dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/dem/src ${PROJECT_SOURCE_DIR}/lab/src)  # pair_batch.hpp
 target_link_libraries(pb_dem_tests PRIVATE pb_lab pb_dem pb_core GTest::gtest_main pb_warnings nlohmann_json::nlohmann_json
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)

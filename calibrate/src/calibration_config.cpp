@@ -25,6 +25,7 @@ const std::vector<QuantityInfo>& quantities_of(const std::string& test) {
       {"drop", {{"restitution", "/restitution", "1"}, {"rebound_height", "/rebound_height", "m"}}},
       {"discharge",
        {{"mass_flow_rate", "/mass_flow_rate", "kg/s"}, {"discharge_time", "/discharge_time", "s"}}},
+      {"drum", {{"dynamic_angle", "/dynamic_angle_deg", "deg"}}},
   };
   static const std::vector<QuantityInfo> none;
   const auto it = table.find(test);

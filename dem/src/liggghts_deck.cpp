@@ -45,6 +45,10 @@ void refuse_unsupported(const Scenario& s) {
   for (std::size_t w = 0; w < s.walls.size(); ++w)
     if (s.walls[w].motion.kind != Motion::Kind::none && s.walls[w].motion.start > 0)
       throw Error(fmt::format("export liggghts: walls[{}].motion.start > 0; LIGGGHTS' move/mesh starts with the run", w));
+  for (std::size_t w = 0; w < s.walls.size(); ++w)
+    if (s.walls[w].motion.spin.active())
+      throw Error(fmt::format("export liggghts: walls[{}].motion.rotate is not exported (write the deck's move/mesh "
+                              "rotate by hand)", w));
 }
 
 /// Materials a factory inserts (the others are wall materials).

@@ -82,10 +82,13 @@ template <bool kArms, bool kWall, bool kCohesive>
     const double fn_abs = touching ? f_cap : 0.0;
     const double mag_i = rolling_torque_magnitude(b.mu_r[c], fn_abs, lever_i, b.capi[c]);
     // ω̂ = ω/|ω| (spin_direction), scaled by the magnitude: −mag ω̂.
-    const double si = mag_i * inverse_spin_rate(b.wix[c] * b.wix[c] + b.wiy[c] * b.wiy[c] + b.wiz[c] * b.wiz[c]);
-    b.tix[c] = -si * b.wix[c] - li * nf[0];
-    b.tiy[c] = -si * b.wiy[c] - li * nf[1];
-    b.tiz[c] = -si * b.wiz[c] - li * nf[2];
+    // A wall: ω relative to the wall's own (wj: its spin, 0 unless it turns).
+    const double rx = kWall ? b.wix[c] - b.wjx[c] : b.wix[c], ry = kWall ? b.wiy[c] - b.wjy[c] : b.wiy[c],
+                 rz = kWall ? b.wiz[c] - b.wjz[c] : b.wiz[c];
+    const double si = mag_i * inverse_spin_rate(rx * rx + ry * ry + rz * rz);
+    b.tix[c] = -si * rx - li * nf[0];
+    b.tiy[c] = -si * ry - li * nf[1];
+    b.tiz[c] = -si * rz - li * nf[2];
     if constexpr (!kWall) {
       const double mag_j = rolling_torque_magnitude(b.mu_r[c], fn_abs, lever_j, b.capj[c]);
       const double sj = mag_j * inverse_spin_rate(b.wjx[c] * b.wjx[c] + b.wjy[c] * b.wjy[c] + b.wjz[c] * b.wjz[c]);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -62,6 +63,79 @@ Eigen::Vector3d Motion::velocity_at(double t) const {
   const double w = 2.0 * std::numbers::pi * frequency;
   return amplitude * w * std::cos(w * (t - start)) * axis.normalized();
 }
+
+double Spin::rate_at(double t) const {
+  if (rate.empty() || t <= rate.front()[0]) return 0.0;
+  if (t >= rate.back()[0]) return rate.back()[1];
+  const auto next = std::upper_bound(rate.begin(), rate.end(), t, [](double x, const auto& row) { return x < row[0]; });
+  const auto& [t1, w1] = *next;
+  const auto& [t0, w0] = *(next - 1);
+  return w0 + (w1 - w0) * (t - t0) / (t1 - t0);
+}
+
+double Spin::angle_at(double t) const {
+  if (rate.empty() || t <= rate.front()[0]) return 0.0;
+  double theta = 0.0;  // exact for a piecewise-linear rate: trapezoids
+  for (std::size_t k = 0; k + 1 < rate.size() && rate[k][0] < t; ++k) {
+    const double t1 = std::min(t, rate[k + 1][0]);
+    theta += 0.5 * (rate[k][1] + rate_at(t1)) * (t1 - rate[k][0]);
+  }
+  if (t > rate.back()[0]) theta += rate.back()[1] * (t - rate.back()[0]);
+  return theta;
+}
+
+Eigen::Matrix3d Motion::rotation(double t) const {
+  if (!spin.active()) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(spin.angle_at(t), spin.axis).toRotationMatrix();
+}
+
+Eigen::Isometry3d Motion::pose(double t) const {
+  const Eigen::Matrix3d R = rotation(t);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = spin.pivot + displacement(t) - R * spin.pivot;
+  return T;
+}
+
+Eigen::Vector3d Motion::angular_velocity(double t) const {
+  return spin.active() ? Eigen::Vector3d(spin.rate_at(t) * spin.axis) : Eigen::Vector3d::Zero();
+}
+
+Eigen::Vector3d Motion::surface_velocity(double t, const Eigen::Vector3d& x) const {
+  const Eigen::Vector3d u = displacement(t);
+  return velocity_at(t) + angular_velocity(t).cross(x - spin.pivot - u);
+}
+
+namespace {
+
+/// A spin's table and axis; a plane or cylinder (infinite, analytic) may turn only about a
+/// line that maps it onto itself, a box not at all.
+void check_spin(const Wall& wall, const std::string& key) {
+  const Spin& sp = wall.motion.spin;
+  auto fail = [&](const std::string& why) { throw Error(fmt::format("{}: {}", key, why)); };
+  if (!(std::abs(sp.axis.norm() - 1.0) < 1e-9)) fail("axis must be a unit vector");
+  if (!sp.pivot.allFinite()) fail("point must be finite");
+  for (std::size_t k = 0; k < sp.rate.size(); ++k) {
+    if (!std::isfinite(sp.rate[k][0]) || !std::isfinite(sp.rate[k][1])) fail("rates and times must be finite");
+    if (k > 0 && !(sp.rate[k][0] > sp.rate[k - 1][0])) fail("the table's times must increase");
+  }
+  const double along = wall.normal.norm() > 0 ? std::abs(sp.axis.dot(wall.normal.normalized())) : 0.0;
+  switch (wall.kind) {
+    case Wall::Kind::box: fail("a box wall cannot rotate (use a mesh)"); break;
+    case Wall::Kind::plane:
+      if (along < 1 - 1e-9) fail("an infinite plane turns only about its normal (use a rectangle or mesh)");
+      break;
+    case Wall::Kind::cylinder: {
+      const Eigen::Vector3d a = wall.normal.normalized(), off = sp.pivot - wall.point;
+      if (along < 1 - 1e-9 || (off - off.dot(a) * a).norm() > 1e-9 * wall.radius)
+        fail("a cylinder turns only about its own axis (the point on it; use a mesh otherwise)");
+      break;
+    }
+    case Wall::Kind::mesh: break;
+  }
+}
+
+}  // namespace
 
 double rayleigh_time(double radius, const Material& m) {
   return std::numbers::pi * radius * std::sqrt(m.density / m.shear_modulus) / (0.1631 * m.poisson + 0.8766);
@@ -183,6 +257,7 @@ void Scenario::check() const {
       fail(fmt::format("walls[{}].box: max must exceed min on every axis", w));
     if (wall.motion.kind == Motion::Kind::vibrate && !(wall.motion.frequency > 0 && wall.motion.axis.norm() > 0))
       fail(fmt::format("walls[{}].motion: vibrate needs frequency > 0 and a non-zero axis", w));
+    if (wall.motion.spin.active()) check_spin(wall, fmt::format("{}: walls[{}].motion.rotate", where, w));
   }
   if (!(max_overlap > 0)) fail("max_overlap must be > 0");
 }

@@ -13,9 +13,26 @@
 #include <numbers>
 
 #include "engine/engine_state.hpp"
+#include "pb/dem/wall_geometry.hpp"
 #include "pb/core/error.hpp"
 
 namespace pb::dem {
+
+namespace {
+
+/// The farthest vertex of a turning mesh from its spin axis (0 if it does not turn).
+double spin_radius(const Wall& wall) {
+  const Spin& sp = wall.motion.spin;
+  double r = 0.0;
+  if (!sp.active()) return r;
+  for (const auto& v : wall.mesh.vertices) {
+    const Eigen::Vector3d off = v - sp.pivot;
+    r = std::max(r, (off - off.dot(sp.axis) * sp.axis).norm());
+  }
+  return r;
+}
+
+}  // namespace
 
 void Simulation::Impl::setup() {
   sc.check();
@@ -51,6 +68,10 @@ void Simulation::Impl::setup() {
     }
   }
   mesh_ref_disp.assign(meshes.size(), Eigen::Vector3d::Zero());
+  mesh_ref_angle.assign(meshes.size(), 0.0);
+  mesh_spin_radius.assign(meshes.size(), 0.0);
+  for (std::size_t m = 0; m < meshes.size(); ++m) mesh_spin_radius[m] = spin_radius(sc.walls[meshes[m].wall]);
+  update_wall_motion();
   for (const auto& sh : sc.shapes)
     shape_is_sphere.push_back(sh.spheres.size() == 1 && sh.spheres[0].centre.norm() == 0.0 &&
                               sh.inertia.minCoeff() == sh.inertia.maxCoeff());
@@ -172,7 +193,11 @@ void Simulation::Impl::rebuild() {
   nl.build(e.x, e.r, e.body, reach, listed_rows(), team);
   pending_new_to_old.clear();
   // Mesh candidates: triangles within r + reach of each element.
-  for (std::size_t m = 0; m < meshes.size(); ++m) mesh_ref_disp[m] = sc.walls[meshes[m].wall].motion.displacement(t);
+  update_wall_motion();  // the meshes where they are now
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    mesh_ref_disp[m] = mesh_disp[m];
+    mesh_ref_angle[m] = sc.walls[meshes[m].wall].motion.spin.angle_at(t);
+  }
 #pragma omp parallel num_threads(team)
   {
     std::vector<int> tris;
@@ -181,7 +206,7 @@ void Simulation::Impl::rebuild() {
       auto& cand = mesh_candidates[i];
       cand.clear();
       for (std::size_t m = 0; m < meshes.size(); ++m) {
-        const Eigen::Vector3d p = e.x[i] - mesh_ref_disp[m];
+        const Eigen::Vector3d p = to_mesh_rest(m, e.x[i]);
         const TriMesh& mesh = sc.walls[meshes[m].wall].mesh;
         meshes[m].grid.query(p, e.r[i] + reach, tris);
         for (int f : tris)
@@ -204,8 +229,14 @@ bool Simulation::Impl::needs_rebuild() const {
   auto moved = [&](int wall, const Eigen::Vector3d& at_build) {
     return (sc.walls[wall].motion.displacement(t) - at_build).norm() > 0.5 * skin;
   };
-  for (std::size_t m = 0; m < meshes.size(); ++m)
-    if (moved(meshes[m].wall, mesh_ref_disp[m])) return true;
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    const Motion& mo = sc.walls[meshes[m].wall].motion;
+    // A turning mesh: its farthest point moved by the chord 2 r sin(Δθ/2) on top of u.
+    const double turn = mo.spin.active() ? 2.0 * mesh_spin_radius[m] *
+                                               std::abs(std::sin(0.5 * (mo.spin.angle_at(t) - mesh_ref_angle[m])))
+                                         : 0.0;
+    if ((mo.displacement(t) - mesh_ref_disp[m]).norm() + turn > 0.5 * skin) return true;
+  }
   for (std::size_t p = 0; p < planes.size(); ++p)
     if (moved(planes[p].wall, plane_ref_disp[p])) return true;
   return false;
@@ -227,9 +258,11 @@ double Simulation::Impl::energy_scale() const {
   for (double x : b.mass) m += x;
   for (const auto& p : sc.particles) v2 = std::max(v2, p.velocity.squaredNorm());
   for (const auto& f : sc.factories) v2 = std::max(v2, f.velocity.squaredNorm());
+  const double spin_extent = scene_extent(sc).sizes().norm();  // bounds any spinning wall point's radius here
   for (const auto& w : sc.walls) {
-    const double vw = w.motion.kind == Motion::Kind::translate ? w.motion.velocity.norm()
-                                                               : 2 * std::numbers::pi * w.motion.frequency * w.motion.amplitude;
+    double vw = w.motion.kind == Motion::Kind::translate ? w.motion.velocity.norm()
+                                                         : 2 * std::numbers::pi * w.motion.frequency * w.motion.amplitude;
+    for (const auto& row : w.motion.spin.rate) vw = std::max(vw, std::abs(row[1]) * spin_extent);
     v2 = std::max(v2, vw * vw);
   }
   return m * (sc.gravity.norm() * 10.0 * rmax + v2) + static_cast<double>(b.size()) * adhesion_work;
@@ -311,6 +344,22 @@ bool Simulation::factories_done() const {
 
 double Simulation::factory_mass(int f) const { return impl_->factories.at(f).mass; }
 long Simulation::factory_count(int f) const { return impl_->factories.at(f).inserted; }
+void Simulation::set_wall_motion(int w, const Motion& motion) {
+  Impl& m = *impl_;
+  if (w < 0 || w >= static_cast<int>(m.sc.walls.size())) throw Error(fmt::format("set_wall_motion: no wall {}", w));
+  const Eigen::Isometry3d now = m.sc.walls[w].motion.pose(m.t), next = motion.pose(m.t);
+  const double size = std::max(1.0, m.sc.walls[w].motion.spin.pivot.norm() + motion.spin.pivot.norm());
+  if (!(now.linear() - next.linear()).isZero(1e-12) || (now.translation() - next.translation()).norm() > 1e-12 * size)
+    throw Error(fmt::format("set_wall_motion: the new motion of wall {} moves it at t = {} s", w, m.t));
+  Scenario trial = m.sc;
+  trial.walls[w].motion = motion;
+  trial.check();
+  m.sc.walls[w].motion = motion;
+  for (std::size_t k = 0; k < m.meshes.size(); ++k)
+    if (m.meshes[k].wall == w) m.mesh_spin_radius[k] = spin_radius(m.sc.walls[w]);
+  m.rebuild_needed = true;  // the candidates' reference pose is the new motion's
+}
+
 Eigen::Vector3d Simulation::wall_displacement(int w) const { return impl_->sc.walls[w].motion.displacement(impl_->t); }
 
 int Simulation::add_particle(const Particle& p) {

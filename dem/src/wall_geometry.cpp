@@ -105,7 +105,7 @@ TriMesh wall_surface(const Wall& w, const Eigen::AlignedBox3d& extent) {
 }
 
 bool walls_move(const Scenario& s) {
-  return std::any_of(s.walls.begin(), s.walls.end(), [](const Wall& w) { return w.motion.kind != Motion::Kind::none; });
+  return std::any_of(s.walls.begin(), s.walls.end(), [](const Wall& w) { return w.motion.moves(); });
 }
 
 void write_walls_vtp(const std::filesystem::path& path, const Simulation& sim) {
@@ -116,8 +116,8 @@ void write_walls_vtp(const std::filesystem::path& path, const Simulation& sim) {
   std::vector<std::string> names;
   for (std::size_t k = 0; k < s.walls.size(); ++k) {
     TriMesh m = wall_surface(s.walls[k], extent);
-    const Eigen::Vector3d u = sim.wall_displacement(static_cast<int>(k));
-    for (auto& v : m.vertices) v += u;
+    const Eigen::Isometry3d pose = s.walls[k].motion.pose(sim.time());
+    for (auto& v : m.vertices) v = pose * v;
     index.insert(index.end(), m.faces.size(), static_cast<int>(k));
     append_mesh(out.mesh, m);
     names.push_back(s.walls[k].name.empty() ? fmt::format("wall {}", k) : s.walls[k].name);

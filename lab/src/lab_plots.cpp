@@ -19,7 +19,8 @@ const std::vector<Headline>& headline_quantities() {
       {"solid_fraction_core", "1", "solid fraction (core)"},
       {"restitution", "1", "restitution coefficient"},
       {"discharge_time", "s", "discharge time"},
-      {"mass_flow_rate", "kg/s", "mass flow rate"}};
+      {"mass_flow_rate", "kg/s", "mass flow rate"},
+      {"dynamic_angle_deg", "deg", "dynamic angle of repose (drum)"}};
   return h;
 }
 

@@ -14,6 +14,7 @@
 #include "pb/core/statistics.hpp"
 #include "pb/lab/discharge.hpp"
 #include "pb/lab/drop.hpp"
+#include "pb/lab/drum.hpp"
 #include "pb/lab/heap.hpp"
 #include "pb/lab/pack.hpp"
 #include "pb/lab/vibrate.hpp"
@@ -21,7 +22,7 @@
 namespace pb::lab {
 
 const std::vector<std::string>& lab_test_names() {
-  static const std::vector<std::string> names = {"heap", "pack", "drop", "discharge", "vibrate"};
+  static const std::vector<std::string> names = {"heap", "pack", "drop", "discharge", "vibrate", "drum"};
   return names;
 }
 
@@ -56,7 +57,8 @@ nlohmann::json dispatch(const LabConfig& c, const ParameterSet& params, const Ru
   if (c.kind == "drop") return go(read_drop_setup, run_drop);
   if (c.kind == "discharge") return go(read_discharge_setup, run_discharge);
   if (c.kind == "vibrate") return go(read_vibrate_setup, run_vibrate);
-  throw Error(fmt::format("unknown lab test '{}' (heap, pack, drop, discharge, vibrate)", c.kind));
+  if (c.kind == "drum") return go(read_drum_setup, run_drum);
+  throw Error(fmt::format("unknown lab test '{}' ({})", c.kind, fmt::join(lab_test_names(), ", ")));
 }
 
 void flatten(const nlohmann::json& j, const std::string& prefix, std::map<std::string, std::vector<double>>& out) {

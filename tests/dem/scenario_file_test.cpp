@@ -100,6 +100,31 @@ particles: [{shape: c, material: m, position: [0, 0, 0]}]
   EXPECT_EQ(s.shapes[0].spheres.size(), 2u);
 }
 
+TEST(ScenarioFile, RotatingWallsLoadAndBadRotationsAreNamed) {
+  pb::test::TempDir dir;
+  const std::string rpm = "motion: {rotate: {axis: [0, 0, 2], point: [0, 0, 0], rpm: 30, start: 0.5}}";
+  const Scenario s = load_text(dir, replace(kGood, "motion: {type: vibrate, amplitude: 0.001, frequency: 8, axis: [0, 0, 1]}", rpm));
+  const Spin& sp = s.walls[2].motion.spin;
+  EXPECT_EQ(s.walls[2].motion.kind, Motion::Kind::none);
+  EXPECT_EQ(sp.axis, Eigen::Vector3d::UnitZ());  // normalised
+  ASSERT_EQ(sp.rate.size(), 1u);
+  EXPECT_DOUBLE_EQ(sp.rate[0][0], 0.5);
+  EXPECT_DOUBLE_EQ(sp.rate[0][1], 30 * 2 * M_PI / 60);
+  const Scenario t = load_text(dir, replace(kGood, "axis: [0, 0, 1]}", "axis: [0, 0, 1], rotate: {axis: [0, 0, 1], table: [[0, 0], [1, 60]]}}"));
+  EXPECT_EQ(t.walls[2].motion.kind, Motion::Kind::vibrate);  // vibrating and turning
+  EXPECT_DOUBLE_EQ(t.walls[2].motion.spin.rate_at(0.5), M_PI);
+  const std::string vib = "motion: {type: vibrate, amplitude: 0.001, frequency: 8, axis: [0, 0, 1]}";
+  expect_error(dir, replace(kGood, vib, "motion: {rotate: {axis: [1, 0, 0], rpm: 30}}"),
+               "walls[2].motion.rotate: an infinite plane turns only about its normal");
+  expect_error(dir, replace(kGood, vib, "motion: {rotate: {axis: [0, 0, 1], rpm: 30, table: [[0, 1]]}}"),
+               "give exactly one of rpm");
+  expect_error(dir, replace(kGood, vib, "motion: {rotate: {axis: [0, 0, 1], table: [[1, 1], [0, 2]]}}"),
+               "times must increase");
+  expect_error(dir, replace(kGood, vib, "motion: {rotate: {axis: [0, 0, 0], rpm: 3}}"), "axis: must be a non-zero vector");
+  expect_error(dir, replace(kGood, "material: perspex}\n  - {rectangle", "material: perspex, motion: {rotate: {axis: [0, 0, 1], rpm: 1}}}\n  - {rectangle"),
+               "a box wall cannot rotate");
+}
+
 TEST(ScenarioFile, BadInputNamesFileAndKey) {
   pb::test::TempDir dir;
   expect_error(dir, replace(kGood, "seed: 3", "seed: 3\ncolour: red"), "colour: unknown key");

@@ -22,7 +22,7 @@ namespace pb::dem {
 
 namespace {
 
-constexpr char kMagic[8] = {'P', 'B', 'D', 'E', 'M', 'C', 'K', '6'};
+constexpr char kMagic[8] = {'P', 'B', 'D', 'E', 'M', 'C', 'K', '7'};
 
 /// The fixed part after the magic: what the payload must hash to, and whose it is.
 struct Header {
@@ -81,6 +81,8 @@ std::uint64_t scenario_fingerprint(const Scenario& s) {
     const Motion& mo = w.motion;
     f.add(static_cast<int>(mo.kind)), f.add(mo.velocity), f.add(mo.amplitude), f.add(mo.frequency), f.add(mo.axis),
         f.add(mo.start);
+    f.add(mo.spin.axis), f.add(mo.spin.pivot), f.add(mo.spin.rate.size());
+    for (const auto& [time, w] : mo.spin.rate) f.add(time), f.add(w);
   }
   f.add(s.factories.size());
   for (const Factory& fa : s.factories) {
@@ -176,7 +178,7 @@ void archive_state(Archive& ar, State& m, std::string& rng_text) {
   ar.vec(m.plane_active);
   ar.nested(m.mesh_candidates);
   ar.nested(m.mesh_memory);
-  ar.vec(m.mesh_ref_disp);
+  ar.vec(m.mesh_ref_disp), ar.vec(m.mesh_ref_angle);
   ar.vec(m.plane_cand_offset), ar.vec(m.plane_cand), ar.vec(m.plane_ref_disp);
   ar.vec(m.factories);
   ar.text(rng_text);
@@ -244,7 +246,7 @@ std::string inconsistency(const State& m) {
   if (m.plane_history.size() != ne * np || m.plane_active.size() != ne * np) return "the plane contact arrays";
   if (!valid_offsets(m.plane_cand_offset, ne, m.plane_cand.size()) || !all_in(m.plane_cand, 0, static_cast<long>(np)))
     return "the plane candidate lists";
-  if (m.plane_ref_disp.size() != np || m.mesh_ref_disp.size() != nmesh) return "the wall reference displacements";
+  if (m.plane_ref_disp.size() != np || m.mesh_ref_disp.size() != nmesh || m.mesh_ref_angle.size() != nmesh) return "the wall reference displacements";
   auto triangles = [&](std::size_t mesh) { return static_cast<long>(m.sc.walls[m.meshes[mesh].wall].mesh.faces.size()); };
   for (const auto& row : m.mesh_candidates)
     for (int key : row)

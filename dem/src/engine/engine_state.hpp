@@ -157,6 +157,8 @@ struct Simulation::Impl {
   std::vector<std::vector<int>> mesh_candidates;          // element → candidate_key(mesh, tri)
   std::vector<std::vector<MeshContactMemory>> mesh_memory;
   std::vector<Eigen::Vector3d> mesh_ref_disp;             // mesh displacements at the last build
+  std::vector<double> mesh_ref_angle;                     // and spin angles
+  std::vector<double> mesh_spin_radius;                   // farthest vertex from its spin axis (0: none)
   std::vector<int> plane_cand_offset, plane_cand;         // element → planes within reach (CSR)
   std::vector<Eigen::Vector3d> plane_ref_disp;            // plane displacements at the last build
   /// Elements with a wall within reach at the last build, or a mesh contact memory: the
@@ -164,6 +166,16 @@ struct Simulation::Impl {
   std::vector<int> wall_elements;
   // This step's wall positions and velocities, computed once per step, not per element.
   std::vector<Eigen::Vector3d> plane_origin, plane_velocity, mesh_disp, mesh_velocity;
+  // Spinning walls: ω and the axis point now (a wall point x moves at velocity + ω × (x − pivot)).
+  std::vector<Eigen::Vector3d> plane_spin, plane_pivot, mesh_spin, mesh_pivot;
+  std::vector<char> mesh_turns;                 // per mesh: has a spin
+  std::vector<Eigen::Matrix3d> mesh_rot;        // R(θ) now (a turning mesh)
+  /// Point x (world, now) in the frame of mesh m at rest: R(θ)ᵀ (x − pivot − u) + pivot.
+  Eigen::Vector3d to_mesh_rest(std::size_t m, const Eigen::Vector3d& x) const {
+    if (!mesh_turns[m]) return x - mesh_disp[m];
+    return mesh_rot[m].transpose() * (x - mesh_pivot[m]) + sc.walls[meshes[m].wall].motion.spin.pivot;
+  }
+  void update_wall_motion();   // the arrays above at time t
 
   // ---- factories ---------------------------------------------------------------------
   std::vector<FactoryState> factories;
@@ -264,7 +276,7 @@ struct Simulation::Impl {
 
   /// Wall contacts waiting for the wall kernel (see hertz_mindlin_wall_batch): lanes of
   /// element i, the wall's unit normal towards it, the centre's distance to the wall, the
-  /// wall's velocity, the pair law, the spring ξ and, for a JKR law, the normal state;
+  /// wall's velocity at the contact point and its spin (for rolling friction), the pair law, the spring ξ and, for a JKR law, the normal state;
   /// `tag` says where the history goes back. The law goes per lane (wall materials differ
   /// from the particles'); `arms`: some lanes may be clump elements; `cohesive`: some lanes
   /// are JKR.
@@ -281,7 +293,7 @@ struct Simulation::Impl {
   void build_plane_candidates();
   void list_wall_elements();
   void add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d& normal, double gap, const Eigen::Vector3d& wall_v,
-                     const PairLaw& law, const ContactHistory& h, long tag) const;
+                     const Eigen::Vector3d& wall_w, const PairLaw& law, const ContactHistory& h, long tag) const;
   template <class Done>
   void flush_wall_lanes(WallLanes& w, Sink& sink, Done&& done) const;
   void plane_contacts(int begin, int end, Sink& sink, PairBatch& pb);

@@ -10,25 +10,36 @@
 
 namespace pb::dem {
 
+void Simulation::Impl::update_wall_motion() {
+  const std::size_t np = planes.size(), nm = meshes.size();
+  plane_origin.resize(np), plane_velocity.resize(np), plane_spin.resize(np), plane_pivot.resize(np);
+  for (std::size_t p = 0; p < np; ++p) {
+    const Motion& mo = sc.walls[planes[p].wall].motion;
+    const Eigen::Vector3d u = mo.displacement(t);
+    plane_origin[p] = planes[p].point + u;
+    plane_velocity[p] = mo.velocity_at(t);
+    plane_spin[p] = mo.angular_velocity(t);
+    plane_pivot[p] = mo.spin.pivot + u;
+  }
+  mesh_disp.resize(nm), mesh_velocity.resize(nm), mesh_spin.resize(nm), mesh_pivot.resize(nm), mesh_rot.resize(nm);
+  mesh_turns.resize(nm);
+  for (std::size_t m = 0; m < nm; ++m) {
+    const Motion& mo = sc.walls[meshes[m].wall].motion;
+    mesh_disp[m] = mo.displacement(t);
+    mesh_velocity[m] = mo.velocity_at(t);
+    mesh_turns[m] = mo.spin.active();
+    mesh_spin[m] = mo.angular_velocity(t);
+    mesh_pivot[m] = mo.spin.pivot + mesh_disp[m];
+    mesh_rot[m] = mo.rotation(t);
+  }
+}
+
 /// `predicted`: the element records are already current (kick_and_drift made them).
 /// `kick` > 0: also the final half kick by `kick` of every body, in the same pass as its
 /// force sum (the forces are still in cache), with the kinetic energy into kinetic_now.
 void Simulation::Impl::compute_forces(bool predicted, double kick) {
   if (!predicted || derived_stale) refresh_all_records();
-  plane_origin.resize(planes.size());
-  plane_velocity.resize(planes.size());
-  for (std::size_t p = 0; p < planes.size(); ++p) {
-    const Motion& mo = sc.walls[planes[p].wall].motion;
-    plane_origin[p] = planes[p].point + mo.displacement(t);
-    plane_velocity[p] = mo.velocity_at(t);
-  }
-  mesh_disp.resize(meshes.size());
-  mesh_velocity.resize(meshes.size());
-  for (std::size_t m = 0; m < meshes.size(); ++m) {
-    const Motion& mo = sc.walls[meshes[m].wall].motion;
-    mesh_disp[m] = mo.displacement(t);
-    mesh_velocity[m] = mo.velocity_at(t);
-  }
+  update_wall_motion();
   // `threads` shares of the contacts, fixed by the configured thread count (their sums'
   // order is the result); `team` threads compute them, each its shares in turn (the result
   // does not depend on it, so the team may shrink while another process holds a core).

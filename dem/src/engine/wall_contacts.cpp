@@ -40,10 +40,12 @@ void Simulation::Impl::list_wall_elements() {
       wall_elements.push_back(i);
 }
 
-/// Adds element i's contact with a wall to the waiting lanes. The callers have left out
+/// Adds element i's contact with a wall (moving at wall_v at the contact point, spinning at
+/// wall_w) to the waiting lanes. The callers have left out
 /// contacts that are apart (for JKR: apart and not bonded).
 void Simulation::Impl::add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d& normal, double gap, const Eigen::Vector3d& wall_v,
-                                     const PairLaw& law, const ContactHistory& h, long tag) const {
+                                     const Eigen::Vector3d& wall_w, const PairLaw& law, const ContactHistory& h,
+                                     long tag) const {
   PairBatch& pb = *w.pb;
   const int n = w.n++;
   if (law.gamma > 0.0) {
@@ -63,7 +65,12 @@ void Simulation::Impl::add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d&
   pb.dvx[n] = dv.x(), pb.dvy[n] = dv.y(), pb.dvz[n] = dv.z();
   pb.wix[n] = ki.w.x(), pb.wiy[n] = ki.w.y(), pb.wiz[n] = ki.w.z();
   pb.xix[n] = xi.x(), pb.xiy[n] = xi.y(), pb.xiz[n] = xi.z();
+  pb.wjx[n] = wall_w.x(), pb.wjy[n] = wall_w.y(), pb.wjz[n] = wall_w.z();
   pb.capi[n] = ki.roll_cap;
+  if (wall_w.squaredNorm() > 0.0) {  // the cap I|ω|/dt taken for the spin relative to the wall
+    const double w2 = ki.w.squaredNorm();
+    pb.capi[n] = w2 > 0.0 ? ki.roll_cap * std::sqrt((ki.w - wall_w).squaredNorm() / w2) : 0.0;
+  }
   if (w.arms) {
     pb.hasi[n] = elem_has_arm[i];
     if (elem_has_arm[i]) pb.aix[n] = elem_arm[i].x(), pb.aiy[n] = elem_arm[i].y(), pb.aiz[n] = elem_arm[i].z();
@@ -123,7 +130,9 @@ void Simulation::Impl::plane_contacts(int begin, int end, Sink& sink, PairBatch&
           continue;
         }
       }
-      add_wall_lane(w, i, normal, gap, plane_velocity[p], law, plane_history[slot], static_cast<long>(slot));
+      // The wall's material velocity at the contact point x − n gap (v + ω × r; ω = 0 unless it spins).
+      const Eigen::Vector3d wall_v = plane_velocity[p] + plane_spin[p].cross(x - gap * normal - plane_pivot[p]);
+      add_wall_lane(w, i, normal, gap, wall_v, plane_spin[p], law, plane_history[slot], static_cast<long>(slot));
       if (w.n == PairBatch::kSize) flush_wall_lanes(w, sink, done);
     }
   }
@@ -170,7 +179,8 @@ void Simulation::Impl::mesh_contacts(int begin, int end, Sink& sink, PairBatch& 
     mesh_memory[i].clear();
     for (std::size_t m = 0; m < meshes.size(); ++m) {
       const Wall& wall = sc.walls[meshes[m].wall];
-      const Eigen::Vector3d p = x - mesh_disp[m];
+      const bool turns = mesh_turns[m];
+      const Eigen::Vector3d p = to_mesh_rest(m, x);  // found in the mesh's rest frame
       touches.clear();
       for (int key : mesh_candidates[i]) {
         if (static_cast<std::size_t>(candidate_mesh(key)) != m) continue;
@@ -191,7 +201,8 @@ void Simulation::Impl::mesh_contacts(int begin, int end, Sink& sink, PairBatch& 
       for (std::size_t t = 0; t < touches.size(); ++t) {
         const MeshTouch& tch = touches[t];
         const long key = memory_key(m, tch.triangle);
-        const Eigen::Vector3d n = (p - tch.cp.point) / tch.distance;
+        const Eigen::Vector3d n_rest = (p - tch.cp.point) / tch.distance;
+        const Eigen::Vector3d n = turns ? Eigen::Vector3d(mesh_rot[m] * n_rest) : n_rest;
         ContactHistory h;
         if (same[t] >= 0) h = old[same[t]].history;
         for (std::size_t o = 0; o < old.size() && same[t] < 0; ++o)
@@ -204,7 +215,9 @@ void Simulation::Impl::mesh_contacts(int begin, int end, Sink& sink, PairBatch& 
           }
         const double delta = pi.r - tch.distance;
         if (contact_apart(delta, law) && !h.bonded) continue;
-        add_wall_lane(w, i, n, tch.distance, mesh_velocity[m], law, h, key);
+        const Eigen::Vector3d wall_v =
+            turns ? Eigen::Vector3d(mesh_velocity[m] + mesh_spin[m].cross(x - tch.distance * n - mesh_pivot[m])) : mesh_velocity[m];
+        add_wall_lane(w, i, n, tch.distance, wall_v, mesh_spin[m], law, h, key);
         if (w.n == PairBatch::kSize) flush_wall_lanes(w, sink, done);
       }
     }

@@ -1,6 +1,8 @@
 // walls: [{plane | rectangle | box | cylinder | mesh (+ units), material, motion, name}].
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "pb/core/mesh_file.hpp"
 #include "pb/core/units.hpp"
 #include "pb/dem/scenario_reader.hpp"
@@ -9,9 +11,47 @@
 namespace pb::dem {
 namespace {
 
+constexpr double kRpm = 2.0 * 3.14159265358979323846 / 60.0;  // rad/s per rpm
+
+/// rotate: {axis, point, rpm | angular_velocity [rad/s], start} or {axis, point,
+/// table: [[time s, rpm], …]} (piecewise linear).
+Spin read_spin(const ConfigNode& n) {
+  n.allow({"axis", "point", "rpm", "angular_velocity", "start", "table"});
+  Spin sp;
+  const Eigen::Vector3d axis = n.vec3("axis");
+  if (!(axis.norm() > 0) || !axis.allFinite()) n.fail("axis", "must be a non-zero vector");
+  sp.axis = axis.normalized();
+  sp.pivot = n.vec3("point", Eigen::Vector3d::Zero());
+  const int given = n.has("rpm") + n.has("angular_velocity") + n.has("table");
+  if (given != 1) n.fail("give exactly one of rpm, angular_velocity [rad/s] or table [[time s, rpm], …]");
+  if (n.has("table")) {
+    if (n.has("start")) n.fail("start", "a table gives its own times");
+    for (const auto& row : n.list("table")) {
+      if (!row.is_list() || row.size() != 2) row.fail("each row is [time s, rpm]");
+      const auto items = row.items();
+      sp.rate.push_back({items[0].as_number(), items[1].as_number() * kRpm});
+    }
+    if (sp.rate.empty()) n.fail("table", "needs at least one row");
+    for (std::size_t k = 1; k < sp.rate.size(); ++k)
+      if (!(sp.rate[k][0] > sp.rate[k - 1][0])) n.fail("table", "times must increase row by row");
+  } else {
+    const double w = n.has("rpm") ? n.number("rpm") * kRpm : n.number("angular_velocity");
+    if (!std::isfinite(w)) n.fail(n.has("rpm") ? "rpm" : "angular_velocity", "must be finite");
+    sp.rate.push_back({n.number("start", 0.0), w});
+  }
+  return sp;
+}
+
 Motion read_motion(const ConfigNode& n) {
-  n.allow({"type", "velocity", "amplitude", "frequency", "axis", "start"});
+  n.allow({"type", "velocity", "amplitude", "frequency", "axis", "start", "rotate"});
   Motion m;
+  if (n.has("rotate")) m.spin = read_spin(n.need("rotate"));
+  if (!n.has("type")) {
+    if (!m.spin.active()) n.fail("type", "missing (translate or vibrate; or give rotate:)");
+    for (const char* k : {"velocity", "amplitude", "frequency", "axis", "start"})
+      if (n.has(k)) n.fail(k, "belongs to a translate or vibrate type (rotate: has its own)");
+    return m;
+  }
   const auto type = n.text("type");
   m.start = n.number("start", 0.0);
   if (type == "translate") {
@@ -23,7 +63,7 @@ Motion read_motion(const ConfigNode& n) {
     m.frequency = n.number("frequency");
     m.axis = n.vec3("axis", Eigen::Vector3d::UnitZ());
   } else {
-    n.fail("type", fmt::format("'{}' is not a motion (use translate or vibrate)", type));
+    n.fail("type", fmt::format("'{}' is not a motion (use translate or vibrate; rotate: is a key of its own)", type));
   }
   return m;
 }

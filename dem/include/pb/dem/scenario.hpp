@@ -3,6 +3,7 @@
 /// YAML/JSON by load_scenario() (schema in docs/dem.md) or in code by tests and lab tests.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -53,15 +54,39 @@ struct Factory {
   bool count_mode() const { return count > 0; }
 };
 
-/// Prescribed wall motion: displacement u(t) added to the wall's rest position.
+/// Prescribed rotation about the line through `pivot` (a point of the wall at rest) along
+/// `axis`, right-handed: the angular velocity ω(t) runs piecewise linearly through the
+/// (time [s], ω [rad/s]) rows of `rate`, is zero before the first row and holds the last
+/// row's value after it. One row {t0, ω}: constant ω from t0.
+struct Spin {
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   ///< unit
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
+  std::vector<std::array<double, 2>> rate;           ///< sorted by time; empty: no rotation
+  bool active() const { return !rate.empty(); }
+  double rate_at(double t) const;   ///< ω(t) [rad/s]
+  double angle_at(double t) const;  ///< θ(t) = ∫ ω dt [rad]
+};
+
+/// Prescribed wall motion: a wall point X at rest is at pivot + u(t) + R(θ(t)) (X − pivot),
+/// u the displacement (translate or vibrate), R the spin's rotation (identity without one).
 struct Motion {
   enum class Kind { none, translate, vibrate } kind = Kind::none;
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< translate
   double amplitude = 0.0, frequency = 0.0;              ///< vibrate: u = A sin(2πf (t − t0)) axis
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   double start = 0.0;
+  Spin spin;
   Eigen::Vector3d displacement(double t) const;
   Eigen::Vector3d velocity_at(double t) const;
+  bool moves() const { return kind != Kind::none || spin.active(); }
+  /// The rotation R(θ(t)) (identity without a spin).
+  Eigen::Matrix3d rotation(double t) const;
+  /// Rest position → position at time t.
+  Eigen::Isometry3d pose(double t) const;
+  /// ω(t) axis [rad/s] (zero without a spin).
+  Eigen::Vector3d angular_velocity(double t) const;
+  /// Velocity of the wall's material point now at x: u̇ + ω × (x − pivot − u).
+  Eigen::Vector3d surface_velocity(double t, const Eigen::Vector3d& x) const;
 };
 
 struct Wall {

@@ -82,6 +82,11 @@ class Simulation {
   long factory_count(int f) const;
   /// Current displacement of wall w from its rest position.
   Eigen::Vector3d wall_displacement(int w) const;
+  /// Wall w moves by `motion` from now on (e.g. a drum that starts turning once filled). It
+  /// must leave the wall where it is now (the same pose at this time); throws pb::Error
+  /// otherwise or for a motion the wall cannot have. A checkpoint made after it resumes
+  /// only into a scenario that has the new motion.
+  void set_wall_motion(int w, const Motion& motion);
   /// Adds a body now (used by tests and lab tests); returns its index. Body indices change
   /// when the engine sorts the bodies in space (after insertions, every 20 neighbour
   /// builds, from 1,000 bodies); ids do not.

@@ -18,7 +18,7 @@ Eigen::AlignedBox3d scene_extent(const Scenario& s);
 /// wall that misses it gives an empty mesh).
 TriMesh wall_surface(const Wall& w, const Eigen::AlignedBox3d& extent);
 
-/// True if any wall moves (its displacement changes with time).
+/// True if any wall moves (its displacement or rotation changes with time).
 bool walls_move(const Scenario& s);
 
 /// Every wall at the simulation's time, as VTK PolyData: cell data `wall` (its index),

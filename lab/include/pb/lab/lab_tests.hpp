@@ -13,7 +13,7 @@
 
 namespace pb::lab {
 
-/// heap, pack, drop, discharge, vibrate.
+/// heap, pack, drop, discharge, vibrate, drum.
 const std::vector<std::string>& lab_test_names();
 
 /// Applies `params` to a copy of the config and reads the test's set-up from it, without
