@@ -114,8 +114,8 @@ class BusyCores {
 
 /// The pour from insertion, as data/bench/pour_10k.yaml: the same bodies rained from a
 /// factory over the top of the box at 0.5 m/s, instead of a lattice near the floor.
-dem::Scenario whole_pour_scenario(long bodies, bool clumps) {
-  dem::Scenario s = pour_scenario(0, clumps);
+dem::Scenario whole_pour_scenario(long bodies, bool clumps, double surface_energy) {
+  dem::Scenario s = pour_scenario(0, clumps, surface_energy);
   dem::Factory f;
   f.count = bodies;
   f.region_min = {0.5e-3, 0.5e-3, 20e-3};
@@ -144,7 +144,16 @@ std::string pour_bodies(const PourArgs& a) {
 }
 std::string busy_note(const PourArgs& a) { return a.busy ? fmt::format(", {} busy process(es) running", a.busy) : ""; }
 
-/// --whole: each thread count pours from insertion for --steps steps, once, timed whole.
+/// The surface energies each thread count times: 0 (the baseline, in the same run) and
+/// --surface-energy if given.
+std::vector<double> pour_gammas(const PourArgs& a) {
+  std::vector<double> g{0.0};
+  if (a.surface_energy > 0) g.push_back(a.surface_energy);
+  return g;
+}
+
+/// --whole: each thread count pours from insertion for --steps steps, once, timed whole
+/// (with --surface-energy: without and then with JKR contacts).
 int bench_whole_pour(const PourArgs& a) {
   const bool clumps = a.clumps > 0;
   const long bodies = clumps ? a.clumps : a.spheres;
@@ -154,22 +163,30 @@ int bench_whole_pour(const PourArgs& a) {
   nlohmann::json rows = nlohmann::json::array();
   double base = 0.0;
   for (int th : a.threads) {
-    omp_set_num_threads(th);
-    dem::Simulation sim(whole_pour_scenario(bodies, clumps));
-    double element_steps = 0.0;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (long k = 0; k < a.steps; ++k) {
-      sim.step();
-      element_steps += static_cast<double>(sim.elements().size());
+    double hertz_wall = 0.0;
+    for (double gamma : pour_gammas(a)) {
+      omp_set_num_threads(th);
+      dem::Simulation sim(whole_pour_scenario(bodies, clumps, gamma));
+      double element_steps = 0.0;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (long k = 0; k < a.steps; ++k) {
+        sim.step();
+        element_steps += static_cast<double>(sim.elements().size());
+      }
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (base == 0.0) base = wall;
+      if (gamma == 0.0) hertz_wall = wall;
+      const double fewer = static_cast<double>(sim.stats().steps_on_fewer_threads) / sim.stats().steps;
+      fmt::print("{:>8} {:>10} {:>12.2f} {:>14.3g} {:>9.2f}x   ({:.0f} % of the steps on fewer threads)\n", th,
+                 sim.bodies().size(), wall, element_steps / wall, base / wall, 100 * fewer);
+      if (gamma > 0.0)
+        fmt::print("{:>8} JKR, surface energy {:.3g} J/m2: {:.2f}x the non-cohesive pour's wall time above ({} contacts "
+                   "at the end)\n", "", gamma, wall / hertz_wall, sim.contact_count());
+      rows.push_back({{"threads", th}, {"bodies", sim.bodies().size()}, {"steps", a.steps}, {"wall_seconds", wall},
+                      {"sphere_steps_per_s", element_steps / wall}, {"busy_processes", a.busy},
+                      {"speed_up_over_first_row", base / wall}, {"fraction_of_steps_on_fewer_threads", fewer},
+                      {"surface_energy", gamma}, {"wall_over_non_cohesive", wall / hertz_wall}});
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (base == 0.0) base = wall;
-    const double fewer = static_cast<double>(sim.stats().steps_on_fewer_threads) / sim.stats().steps;
-    fmt::print("{:>8} {:>10} {:>12.2f} {:>14.3g} {:>9.2f}x   ({:.0f} % of the steps on fewer threads)\n", th,
-               sim.bodies().size(), wall, element_steps / wall, base / wall, 100 * fewer);
-    rows.push_back({{"threads", th}, {"bodies", sim.bodies().size()}, {"steps", a.steps}, {"wall_seconds", wall},
-                    {"sphere_steps_per_s", element_steps / wall}, {"busy_processes", a.busy},
-                    {"speed_up_over_first_row", base / wall}, {"fraction_of_steps_on_fewer_threads", fewer}});
   }
   if (!a.json.empty()) write_file_atomic(a.json, nlohmann::json{{"units", {{"wall_seconds", "s"}, {"sphere_steps_per_s", "1/s"}}}, {"rows", rows}}.dump(2) + "\n");
   return 0;
@@ -178,7 +195,6 @@ int bench_whole_pour(const PourArgs& a) {
 int bench_pour(const PourArgs& a) {
   const bool clumps = a.clumps > 0;
   const long bodies = clumps ? a.clumps : a.spheres;
-  if (a.whole && a.surface_energy > 0) throw Error("bench pour: --surface-energy times the settled bed, not --whole");
   if (a.whole) return bench_whole_pour(a);
   fmt::print("pour: {}, settle {:.3g} s, then the best of {} x {} timed steps{}\n", pour_bodies(a), a.settle, a.repeat,
              a.steps, busy_note(a));
@@ -193,11 +209,9 @@ int bench_pour(const PourArgs& a) {
   nlohmann::json rows = nlohmann::json::array();
   // With --surface-energy, each thread count times the non-cohesive bed first: the baseline
   // the JKR rate is compared with, measured in the same run.
-  std::vector<double> gammas{0.0};
-  if (a.surface_energy > 0) gammas.push_back(a.surface_energy);
   for (int th : a.threads) {
     double hertz_rate = 0.0;
-    for (double gamma : gammas) {
+    for (double gamma : pour_gammas(a)) {
       omp_set_num_threads(th);
       const double rss0 = resident_bytes();
       dem::Simulation sim(pour_scenario(bodies, clumps, gamma));
@@ -397,7 +411,7 @@ void add_bench_command(CLI::App& app, Action& action) {
   pour->add_flag("--whole", p->whole, "Time the pour from insertion (a factory rains the bodies in) for --steps steps, "
                                       "once per thread count, instead of blocks on a settled bed (35000 steps: to rest)");
   pour->add_option("--surface-energy", p->surface_energy, "JKR surface energy [J/m2]: each thread count times the "
-                                                          "non-cohesive bed, then the same bed with JKR contacts (settled bed only)")
+                                                          "non-cohesive bed (or, with --whole, pour), then the same with JKR contacts")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   pour->add_option("--json", p->json, "Write the rows as JSON");
   struct RenderArgs {

@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "powderbench — segregation workbench for formulated powders (DEM).\n"
       "Subcommands: shape (STL -> sphere clump), grain (synthetic test grains), dem run (DEM engine),\n"
-      "heap|pack|drop|discharge|vibrate (virtual lab tests), geometry (box + funnel STL),\n"
+      "heap|pack|drop|discharge|vibrate|drum (virtual lab tests), geometry (box + funnel STL),\n"
       "render (off-screen heap image), image analyse|bins3d (segregation analysis), bench (shape, pour, render)."};
   app.set_version_flag("--version", PB_VERSION);
   app.require_subcommand(1);

@@ -354,7 +354,15 @@ DrumResult run_drum(const Scenario& scenario, const DrumSetup& d, const RunContr
     if (sim.time() - start >= (samples.size() + 1) * every - half) samples.push_back(sample_drum(sim, d, cell, start));
     return sim.time() - start >= d.revolutions * period - half;
   };
-  run_checked(sim, d.check_every, sim.scenario().duration, rc, "drum", check, ck);
+  RunControl shown = rc;  // progress says which phase the drum is in
+  if (rc.progress)
+    shown.progress = [&](const Progress& p) {
+      Progress q = p;
+      q.label = start < 0 ? std::string("drum (filling)")
+                          : fmt::format("drum (turn {:.2f} of {:.3g})", (sim.time() - start) / period, d.revolutions);
+      rc.progress(q);
+    };
+  run_checked(sim, d.check_every, sim.scenario().duration, shown, "drum", check, ck);
   ck.save_now();
 
   DrumResult r;
