@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -247,7 +248,10 @@ DrumSample sample_from_json(const nlohmann::json& j) {
   return s;
 }
 
-void plot_drum(const std::filesystem::path& dir, const DrumResult& r, const DrumSurface& last,
+/// drum.png (angle per sample), drum_section.png (the final cross-section: element centres
+/// by material, the column surface points and the fit), drum_segregation.png (two or more
+/// materials: radial index and axial CoV per sample).
+void plot_drum(const std::filesystem::path& dir, const DrumResult& r, const DrumSurface& last, const Simulation& sim,
                const std::vector<Sphere>& spheres) {
   plot::Figure f;
   f.title = fmt::format("drum at {:.3g} rpm: dynamic angle {:.2f} +- {:.2f} deg over {} samples", r.rpm, r.dynamic_angle_deg,
@@ -262,19 +266,26 @@ void plot_drum(const std::filesystem::path& dir, const DrumResult& r, const Drum
   plot::write_png(dir / "drum.png", f);
 
   plot::Figure x;
-  x.title = "final cross-section: element centres, surface points and the fitted line";
+  x.title = "final cross-section: element centres by material, surface points and the fitted line";
   x.x_label = "x [mm]";
   x.y_label = "z [mm]";
-  plot::Series pts, surf, fit;
-  pts.label = "element centres (projected along the axis)";
-  pts.colour = 8;
+  const auto& mats = sim.scenario().materials;
+  std::vector<plot::Series> by_material(mats.size());
+  for (std::size_t m = 0; m < mats.size(); ++m)
+    by_material[m].label = mats.material(static_cast<int>(m)).name + " element centres (along the axis)",
+    by_material[m].colour = std::array<int, 5>{8, 6, 3, 5, 7}[m % 5];  // not the surface's 2 or the fit's 4
   const std::size_t stride = std::max<std::size_t>(1, spheres.size() / 4000);
-  for (std::size_t k = 0; k < spheres.size(); k += stride)
-    pts.x.push_back(spheres[k].centre.x() * 1e3), pts.y.push_back(spheres[k].centre.z() * 1e3);
+  for (std::size_t k = 0; k < spheres.size(); k += stride) {
+    plot::Series& p = by_material[sim.bodies().material[sim.elements().body[k]]];
+    p.x.push_back(spheres[k].centre.x() * 1e3), p.y.push_back(spheres[k].centre.z() * 1e3);
+  }
+  for (auto& p : by_material)
+    if (!p.x.empty()) x.series.push_back(std::move(p));
+  plot::Series surf, fit;
   surf.label = "surface per column";
   surf.colour = 2;
   for (std::size_t k = 0; k < last.x.size(); ++k) surf.x.push_back(last.x[k] * 1e3), surf.y.push_back(last.z[k] * 1e3);
-  x.series = {pts, surf};
+  x.series.push_back(surf);
   if (last.valid && !last.x.empty()) {
     fit.style = plot::Series::Style::line;
     fit.colour = 4;
@@ -389,7 +400,7 @@ DrumResult run_drum(const Scenario& scenario, const DrumSetup& d, const RunContr
     write_final_state(*rc.out_dir, sim);
     DrumSurfaceSpec spec = d.surface;
     spec.cell = cell;
-    plot_drum(*rc.out_dir, r, measure_drum_surface(ed.spheres, ed.volume, R, d.length, spec), ed.spheres);
+    plot_drum(*rc.out_dir, r, measure_drum_surface(ed.spheres, ed.volume, R, d.length, spec), sim, ed.spheres);
   }
   log::info("drum: {:.3g} rpm, dynamic angle {:.2f} ± {:.2f} deg ({} samples after {:.3g} warm-up turns), solid {:.3f} of the "
             "drum, {} lost", d.rpm, r.dynamic_angle_deg, r.dynamic_angle_sd, r.steady_samples, d.warmup_revolutions,

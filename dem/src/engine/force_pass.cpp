@@ -10,6 +10,7 @@
 
 namespace pb::dem {
 
+/// The walls' poses and velocities at this time, once per step (not per element).
 void Simulation::Impl::update_wall_motion() {
   const std::size_t np = planes.size(), nm = meshes.size();
   plane_origin.resize(np), plane_velocity.resize(np), plane_spin.resize(np), plane_pivot.resize(np);
