@@ -71,7 +71,6 @@ void Simulation::Impl::setup() {
   mesh_ref_angle.assign(meshes.size(), 0.0);
   mesh_spin_radius.assign(meshes.size(), 0.0);
   for (std::size_t m = 0; m < meshes.size(); ++m) mesh_spin_radius[m] = spin_radius(sc.walls[meshes[m].wall]);
-  update_wall_motion();
   for (const auto& sh : sc.shapes)
     shape_is_sphere.push_back(sh.spheres.size() == 1 && sh.spheres[0].centre.norm() == 0.0 &&
                               sh.inertia.minCoeff() == sh.inertia.maxCoeff());
@@ -258,10 +257,11 @@ double Simulation::Impl::energy_scale() const {
   for (double x : b.mass) m += x;
   for (const auto& p : sc.particles) v2 = std::max(v2, p.velocity.squaredNorm());
   for (const auto& f : sc.factories) v2 = std::max(v2, f.velocity.squaredNorm());
-  const double spin_extent = scene_extent(sc).sizes().norm();  // bounds any spinning wall point's radius here
+  double spin_extent = -1.0;  // bounds any spinning wall point's radius here; found only if a wall spins
   for (const auto& w : sc.walls) {
     double vw = w.motion.kind == Motion::Kind::translate ? w.motion.velocity.norm()
                                                          : 2 * std::numbers::pi * w.motion.frequency * w.motion.amplitude;
+    if (w.motion.spin.active() && spin_extent < 0.0) spin_extent = scene_extent(sc).sizes().norm();
     for (const auto& row : w.motion.spin.rate) vw = std::max(vw, std::abs(row[1]) * spin_extent);
     v2 = std::max(v2, vw * vw);
   }
@@ -351,10 +351,14 @@ void Simulation::set_wall_motion(int w, const Motion& motion) {
   const double size = std::max(1.0, m.sc.walls[w].motion.spin.pivot.norm() + motion.spin.pivot.norm());
   if (!(now.linear() - next.linear()).isZero(1e-12) || (now.translation() - next.translation()).norm() > 1e-12 * size)
     throw Error(fmt::format("set_wall_motion: the new motion of wall {} moves it at t = {} s", w, m.t));
-  Scenario trial = m.sc;
-  trial.walls[w].motion = motion;
-  trial.check();
+  const Motion before = m.sc.walls[w].motion;
   m.sc.walls[w].motion = motion;
+  try {
+    m.sc.check();
+  } catch (...) {
+    m.sc.walls[w].motion = before;
+    throw;
+  }
   for (std::size_t k = 0; k < m.meshes.size(); ++k)
     if (m.meshes[k].wall == w) m.mesh_spin_radius[k] = spin_radius(m.sc.walls[w]);
   m.rebuild_needed = true;  // the candidates' reference pose is the new motion's

@@ -39,7 +39,7 @@ DrumSetup read_drum_setup(const ConfigNode& c, const Scenario& s) {
   d.fill_solid_fraction = c.positive("fill_solid_fraction", d.fill_solid_fraction);
   if (d.fill_solid_fraction >= 0.75) c.fail("fill_solid_fraction", "must be below 0.75 (a granular bed)");
   d.rpm = c.number("rpm", d.rpm);
-  if (!(std::abs(d.rpm) > 0) || !std::isfinite(d.rpm)) c.fail("rpm", "must be non-zero and finite (sign: sense about +y)");
+  if (!(std::abs(d.rpm) > 0)) c.fail("rpm", "must be non-zero (sign: sense about +y)");
   d.revolutions = c.positive("revolutions", d.revolutions);
   d.warmup_revolutions = c.number("warmup_revolutions", d.warmup_revolutions);
   if (!(d.warmup_revolutions >= 0 && d.warmup_revolutions < d.revolutions))
@@ -65,7 +65,10 @@ DrumSetup read_drum_setup(const ConfigNode& c, const Scenario& s) {
 DrumSurface measure_drum_surface(const std::vector<Sphere>& spheres, const std::vector<double>& volume, double R,
                                  double length, const DrumSurfaceSpec& spec) {
   DrumSurface out;
-  const double h = spec.cell;
+  double h = spec.cell;
+  if (!(h > 0))  // as documented: twice the largest element diameter
+    for (const auto& s : spheres) h = std::max(h, 4 * s.radius);
+  if (!(h > 0)) return out;
   const int n = std::max(1, static_cast<int>(std::ceil(2 * R / h)));
   std::vector<double> phi(static_cast<std::size_t>(n) * n, 0.0);  // [ix * n + iz]
   auto index = [&](double v) { return std::clamp(static_cast<int>(std::floor((v + R) / h)), 0, n - 1); };
@@ -109,6 +112,9 @@ namespace {
 constexpr double kTwoPi = 2 * std::numbers::pi;
 
 double radius_of(const DrumSetup& d) { return 0.5 * d.diameter; }
+/// The drum's angular velocity [rad/s] (sign: about +y) and the time of one turn [s].
+double omega_of(const DrumSetup& d) { return d.rpm / 60 * kTwoPi; }
+double period_of(const DrumSetup& d) { return kTwoPi / std::abs(omega_of(d)); }
 
 /// The feed's amounts scaled so that its solid volume is fill × the drum's × the bed's
 /// solid fraction (their proportions kept).
@@ -153,7 +159,7 @@ Scenario drum_scenario(Scenario sc, const DrumSetup& d) {
   add_feed(sc, filled_feed(sc, d), Eigen::AlignedBox3d(Eigen::Vector3d(-a, 0, -a), Eigen::Vector3d(a, d.length, a)),
            Eigen::Vector3d::Zero());
   sc.domain = Eigen::AlignedBox3d(Eigen::Vector3d(-R - 0.01, -0.01, -R - 0.01), Eigen::Vector3d(R + 0.01, d.length + 0.01, R + 0.01));
-  sc.duration = d.fill_time_limit + d.revolutions * kTwoPi / std::abs(d.rpm / 60 * kTwoPi);
+  sc.duration = d.fill_time_limit + d.revolutions * period_of(d);
   sc.check();
   return sc;
 }
@@ -323,7 +329,7 @@ void plot_drum(const std::filesystem::path& dir, const DrumResult& r, const Drum
 DrumResult run_drum(const Scenario& scenario, const DrumSetup& d, const RunControl& rc) {
   const ThreadScope threads(rc.threads);
   Scenario sc = drum_scenario(scenario, d);
-  const double omega = d.rpm / 60 * kTwoPi, period = kTwoPi / std::abs(omega);
+  const double omega = omega_of(d), period = period_of(d);
   const double cell = d.surface.cell > 0 ? d.surface.cell : 2 * largest_element_diameter(sc);
   const std::vector<int> turn = turning_walls(sc, d);
   double start = -1;  // when the drum started turning (< 0: still filling)

@@ -43,6 +43,8 @@ TEST(DrumSurface, FitRecoversTheSlopeOfASyntheticBed) {
     EXPECT_GT(m.slope, 0.0);
     EXPECT_GT(m.r2, 0.98);
     EXPECT_NEAR(m.intercept, -0.003, 2 * d);
+    spec.cell = 0;  // the default: twice the largest sphere's diameter, here the same 2d
+    EXPECT_EQ(measure_drum_surface(s, vol, R, L, spec).angle_deg, m.angle_deg);
   }
   std::vector<Sphere> none;  // an empty drum has no surface
   EXPECT_FALSE(measure_drum_surface(none, {}, 0.02, 0.008, {0.002, 0.5, 0.6}).valid);

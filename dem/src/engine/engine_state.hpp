@@ -276,8 +276,9 @@ struct Simulation::Impl {
 
   /// Wall contacts waiting for the wall kernel (see hertz_mindlin_wall_batch): lanes of
   /// element i, the wall's unit normal towards it, the centre's distance to the wall, the
-  /// wall's velocity at the contact point and its spin (for rolling friction), the pair law, the spring ξ and, for a JKR law, the normal state;
-  /// `tag` says where the history goes back. The law goes per lane (wall materials differ
+  /// wall's velocity at the contact point and its spin (for rolling friction), the pair
+  /// law, the spring ξ and, for a JKR law, the normal state; `tag` says where the history
+  /// goes back. The law goes per lane (wall materials differ
   /// from the particles'); `arms`: some lanes may be clump elements; `cohesive`: some lanes
   /// are JKR.
   struct WallLanes {

@@ -1,7 +1,7 @@
 // walls: [{plane | rectangle | box | cylinder | mesh (+ units), material, motion, name}].
 #include <fmt/format.h>
 
-#include <cmath>
+#include <numbers>
 
 #include "pb/core/mesh_file.hpp"
 #include "pb/core/units.hpp"
@@ -11,7 +11,7 @@
 namespace pb::dem {
 namespace {
 
-constexpr double kRpm = 2.0 * 3.14159265358979323846 / 60.0;  // rad/s per rpm
+constexpr double kRpm = 2.0 * std::numbers::pi / 60.0;  // rad/s per rpm
 
 /// rotate: {axis, point, rpm | angular_velocity [rad/s], start} or {axis, point,
 /// table: [[time s, rpm], …]} (piecewise linear).
@@ -31,13 +31,9 @@ Spin read_spin(const ConfigNode& n) {
       const auto items = row.items();
       sp.rate.push_back({items[0].as_number(), items[1].as_number() * kRpm});
     }
-    if (sp.rate.empty()) n.fail("table", "needs at least one row");
-    for (std::size_t k = 1; k < sp.rate.size(); ++k)
-      if (!(sp.rate[k][0] > sp.rate[k - 1][0])) n.fail("table", "times must increase row by row");
+    if (sp.rate.empty()) n.fail("table", "needs at least one row");  // the order and values: Scenario::check()
   } else {
-    const double w = n.has("rpm") ? n.number("rpm") * kRpm : n.number("angular_velocity");
-    if (!std::isfinite(w)) n.fail(n.has("rpm") ? "rpm" : "angular_velocity", "must be finite");
-    sp.rate.push_back({n.number("start", 0.0), w});
+    sp.rate.push_back({n.number("start", 0.0), n.has("rpm") ? n.number("rpm") * kRpm : n.number("angular_velocity")});
   }
   return sp;
 }

@@ -20,7 +20,7 @@ namespace pb::lab {
 /// × the bed's (the 90th percentile of the cells'), a line fitted through the columns with
 /// |x| ≤ central_fraction × R (the GranuDrum's central part, away from the wall).
 struct DrumSurfaceSpec {
-  double cell = 0;              ///< [m]; 0: twice the largest element diameter
+  double cell = 0;              ///< [m]; 0: twice the largest element diameter (run_drum: of the shapes; measure_drum_surface: of the spheres given)
   double threshold = 0.5;
   double central_fraction = 0.6;
 };
