@@ -135,14 +135,23 @@ struct PourArgs {
   int busy = 0;
   double surface_energy = 0.0;
   bool whole = false;
+  std::string normal = "substeps";  // Scenario::substep_normal
   std::string bed, json;
+  /// The benchmark's scenario with the chosen normal integration.
+  dem::Scenario with_normal(dem::Scenario s) const {
+    s.substep_normal = normal == "substeps";
+    return s;
+  }
 };
 
 /// "10000 spheres (d = 1 mm)" or "2000 5-sphere clumps", for the first line of a pour bench.
 std::string pour_bodies(const PourArgs& a) {
   return a.clumps > 0 ? fmt::format("{} 5-sphere clumps", a.clumps) : fmt::format("{} spheres (d = 1 mm)", a.spheres);
 }
-std::string busy_note(const PourArgs& a) { return a.busy ? fmt::format(", {} busy process(es) running", a.busy) : ""; }
+std::string busy_note(const PourArgs& a) {
+  return fmt::format(", normal integration: {}", a.normal) +
+         (a.busy ? fmt::format(", {} busy process(es) running", a.busy) : "");
+}
 
 /// The surface energies each thread count times: 0 (the baseline, in the same run) and
 /// --surface-energy if given.
@@ -166,7 +175,7 @@ int bench_whole_pour(const PourArgs& a) {
     double hertz_wall = 0.0;
     for (double gamma : pour_gammas(a)) {
       omp_set_num_threads(th);
-      dem::Simulation sim(whole_pour_scenario(bodies, clumps, gamma));
+      dem::Simulation sim(a.with_normal(whole_pour_scenario(bodies, clumps, gamma)));
       double element_steps = 0.0;
       const auto t0 = std::chrono::steady_clock::now();
       for (long k = 0; k < a.steps; ++k) {
@@ -214,7 +223,7 @@ int bench_pour(const PourArgs& a) {
     for (double gamma : pour_gammas(a)) {
       omp_set_num_threads(th);
       const double rss0 = resident_bytes();
-      dem::Simulation sim(pour_scenario(bodies, clumps, gamma));
+      dem::Simulation sim(a.with_normal(pour_scenario(bodies, clumps, gamma)));
       if (!a.bed.empty() && std::filesystem::exists(a.bed) && gamma == 0.0) {
         sim.load_checkpoint(a.bed);  // the settled bed of an earlier run with the same --spheres/--clumps
       } else {
@@ -413,6 +422,10 @@ void add_bench_command(CLI::App& app, Action& action) {
   pour->add_option("--surface-energy", p->surface_energy, "JKR surface energy [J/m2]: each thread count times the "
                                                           "non-cohesive bed (or, with --whole, pour), then the same with JKR contacts")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  pour->add_option("--normal-integration", p->normal, "Normal contacts: substeps (the default: the normal motion "
+                   "sub-stepped over each step) or verlet (one force evaluation per step)")
+      ->check(CLI::IsMember({"substeps", "verlet"}))
+      ->capture_default_str();
   pour->add_option("--json", p->json, "Write the rows as JSON");
   struct RenderArgs {
     long spheres = 1000000;

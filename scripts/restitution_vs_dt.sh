@@ -3,8 +3,10 @@
 # G = 10 MPa, nu = 0.25) hits a plane wall head on at v, no gravity, for e = 0.1 0.3 0.6 0.9,
 # v = 0.1 0.5 2 m/s and dt = 2 %, 10 %, 20 % of the Rayleigh time (thesis eq. 3.3); each case
 # from 8 start gaps k/8 v dt (the phase of the first contact step within dt). Prints, per
-# code, dt and e, the largest and the mean |e_out/e - 1| over the speeds and phases.
-# Usage: scripts/restitution_vs_dt.sh [build dir]   (LIGGGHTS via scripts/liggghts_env.sh)
+# code, dt and e, the largest and the mean |e_out/e - 1| over the speeds and phases. Codes:
+# ours (normal_integration: substeps, the default), ours_verlet (one force evaluation per
+# step), liggghts; CODES="ours" picks some.
+# Usage: [CODES="ours ..."] scripts/restitution_vs_dt.sh [build dir]   (LIGGGHTS via scripts/liggghts_env.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PB=$(realpath "${1:-build}")/app/powderbench
@@ -19,6 +21,7 @@ ours() {  # e v frac gap -> e_out
   local e=$1 v=$2 f=$3 gap=$4
   cat > "$work/s.yaml" <<EOF
 seed: 1
+normal_integration: ${NI:-substeps}
 gravity: [0, 0, 0]
 time_step: {rayleigh_fraction: $f}
 duration: 0.0015
@@ -74,7 +77,9 @@ EOF
   "$LIGGGHTS" -log none -echo none -in "$work/in.lig" 2>/dev/null | awk -v v=$v '/^VZ/ { printf "%.8g\n", $2 / v }'
 }
 
-for code in ours liggghts; do
+ours_verlet() { NI=verlet ours "$@"; }  # one force evaluation per step, as LIGGGHTS
+
+for code in ${CODES:-ours ours_verlet liggghts}; do
   echo "| $code: dt / T_R | e = 0.1 | e = 0.3 | e = 0.6 | e = 0.9 |"
   echo "|---|---|---|---|---|"
   for f in 0.02 0.1 0.2; do

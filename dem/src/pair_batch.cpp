@@ -3,6 +3,9 @@
 // (contact_normal_tangential) as the scalar evaluate_contact().
 #include "pair_batch.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "pb/dem/contact_law.hpp"
 #include "vector_clones.hpp"
 
@@ -18,10 +21,81 @@ void PairBatch::fill_law(const PairLaw& law) {
 
 namespace {
 
+/// Steps per contact from which one force evaluation per step keeps the restitution within
+/// about 1 % (docs/dem.md's table), and 2.87⁵ (hertz_contact_time()'s factor).
+constexpr double kResolvedSteps = 100.0;
+constexpr double kHertzTime5 = 2.87 * 2.87 * 2.87 * 2.87 * 2.87;
+
+/// The sub-stepped lanes of a batch (sub = 1): packed, their normal state found again from
+/// the inputs (n, δ, δ' = −(v_i − v_j)·n: spin adds nothing along n, R*, m*, and g, the
+/// other accelerations along n: the bodies' totals, read here for these lanes only, less the
+/// contact's own last mean force), substep_normal() over them in one vectorised loop, and
+/// the step's normal impulse m*J, displacement effect m*(P − J dt) and mean force back into
+/// their lanes. A contact new at this pass (an impact: batch_lanes lets only those through)
+/// is taken back to where it began, δ = 0 a time δ/δ' ago, and is sub-stepped for twice its
+/// Hertz contact time at that speed (its whole impact, whatever its restitution).
+template <bool kWall>
+[[gnu::always_inline]] inline void substep_lanes(PairBatch& b, int n, double dt) {
+  constexpr int kN = PairBatch::kSize;
+  int lane[kN], m = 0;
+  for (int c = 0; c < n; ++c)  // new contacts first, then the ones sub-stepped before
+    if (b.sub[c] != 0.0 && b.ongoing[c] == 0.0) lane[m++] = c;
+  const int onsets = m;
+  for (int c = 0; c < n; ++c)
+    if (b.sub[c] != 0.0 && b.ongoing[c] != 0.0) lane[m++] = c;
+  if (m == 0) return;
+  alignas(64) double E[kN], beta[kN], R[kN], mass[kN], d0[kN], rate[kN], g[kN], fresh[kN], nx[kN], ny[kN], nz[kN];
+  alignas(64) double J[kN], P[kN];
+  for (int k = 0; k < m; ++k) {
+    const int c = lane[k];
+    double nrm[3], delta;
+    if constexpr (kWall) {
+      nrm[0] = b.dx[c], nrm[1] = b.dy[c], nrm[2] = b.dz[c];
+      delta = b.ri[c] - b.rj[c];
+      R[k] = b.ri[c], mass[k] = b.mi[c];
+    } else {
+      const double dist = std::sqrt(b.dx[c] * b.dx[c] + b.dy[c] * b.dy[c] + b.dz[c] * b.dz[c]);
+      nrm[0] = b.dx[c] / dist, nrm[1] = b.dy[c] / dist, nrm[2] = b.dz[c] / dist;
+      delta = b.ri[c] + b.rj[c] - dist;
+      R[k] = b.ri[c] * b.rj[c] / (b.ri[c] + b.rj[c]), mass[k] = b.mi[c] * b.mj[c] / (b.mi[c] + b.mj[c]);
+    }
+    const Eigen::Vector3d n_vec(nrm[0], nrm[1], nrm[2]);
+    double ga = b.acc[b.ei[c]].dot(n_vec);
+    if constexpr (!kWall) ga -= b.acc[b.ej[c]].dot(n_vec);
+    fresh[k] = b.ongoing[c] == 0.0 ? 1.0 : 0.0;
+    E[k] = b.E_star[c], beta[k] = b.beta[c], d0[k] = delta;
+    rate[k] = -(b.dvx[c] * nrm[0] + b.dvy[c] * nrm[1] + b.dvz[c] * nrm[2]);
+    g[k] = -ga + (fresh[k] != 0.0 ? 0.0 : b.fprev[c]) / mass[k];
+    nx[k] = nrm[0], ny[k] = nrm[1], nz[k] = nrm[2];
+  }
+  for (int k = 0; k < onsets; ++k) {  // δ' > 0 (an impact), from δ = 0 a time τ = δ/δ' ago
+    const double back = d0[k] / rate[k];
+    const double tau = back < dt ? back : dt;
+    const NormalMotion nm = substep_normal<8, true>(E[k], beta[k], R[k], mass[k], d0[k] - rate[k] * tau, rate[k], g[k], dt + tau);
+    J[k] = nm.J, P[k] = nm.P;
+  }
+  for (int k = onsets; k < m; ++k) {
+    const NormalMotion nm = substep_normal<4, false>(E[k], beta[k], R[k], mass[k], d0[k], rate[k], g[k], dt);
+    J[k] = nm.J, P[k] = nm.P;
+  }
+  for (int k = 0; k < m; ++k) {
+    const int c = lane[k];
+    const double jn = mass[k] * J[k], pn = mass[k] * (P[k] - dt * J[k]);
+    b.jx[c] = jn * nx[k], b.jy[c] = jn * ny[k], b.jz[c] = jn * nz[k];
+    b.px[c] = pn * nx[k], b.py[c] = pn * ny[k], b.pz[c] = pn * nz[k];
+    b.fstep[c] = jn / dt;
+    if (fresh[k] != 0.0) {
+      const double speed = std::max(std::abs(rate[k]), 1e-6 * R[k] / dt);  // creeping contacts: a bounded count
+      b.steps_left[c] = std::ceil(2.0 * hertz_contact_time(mass[k], R[k], E[k], speed) / dt) - 1.0;
+    }
+  }
+}
+
 /// kWall: lanes are element–wall contacts (see hertz_mindlin_wall_batch): the normal is
 /// given, R* and m* are the element's, and the wall takes no torque.
 /// kCohesive: lanes with jkr = 1 take their normal state from the batch (JKR).
-template <bool kArms, bool kWall, bool kCohesive>
+/// kSub: plain Hertz sphere lanes' normal motion sub-stepped (substep_normal()).
+template <bool kArms, bool kWall, bool kCohesive, bool kSub>
 [[gnu::always_inline]] inline int batch_lanes(PairBatch& b, int n, double dt, double overlap_limit) {
   int over = 0;
   for (int c = 0; c < n; ++c) {
@@ -59,8 +133,35 @@ template <bool kArms, bool kWall, bool kCohesive>
     double xi[3] = {b.xix[c], b.xiy[c], b.xiz[c]}, ft[3], f_cap;
     const double fn = contact_normal_tangential<kCohesive>(b.E_star[c], b.G_star[c], b.beta[c], b.mu[c],
                                                            b.root_st_over_sn[c], a, fn_el, f_rep, m_eff, dt, nrm, v, xi, ft, f_cap);
-    const double f[3] = {touching ? fn * nrm[0] + ft[0] : 0.0, touching ? fn * nrm[1] + ft[1] : 0.0,
-                         touching ? fn * nrm[2] + ft[2] : 0.0};
+    // Sub-stepped lanes (kSub): plain Hertz spheres from a contact's first touch for
+    // sub_steps_left passes (an impact's duration, set by substep_lanes); their normal motion
+    // comes from substep_lanes() below, their force here is the tangential one. The pass
+    // after the last sub-stepped one takes back the half step of force the kick it ends
+    // then adds over the sub-stepped step (−F_n dt/2).
+    bool sub = false;
+    if constexpr (kSub) {
+      bool eligible = !jkr && touching;
+      if constexpr (kArms) eligible = eligible && b.hasi[c] == 0.0 && (kWall || b.hasj[c] == 0.0);
+      const bool fresh = b.ongoing[c] == 0.0;
+      const double left = b.steps_left[c];
+      const double rate = -(b.dvx[c] * nrm[0] + b.dvy[c] * nrm[1] + b.dvz[c] * nrm[2]);  // δ'
+      // A new contact is sub-stepped if one evaluation per step would resolve it poorly:
+      // its Hertz contact time at this δ' under kResolvedSteps steps (hertz_contact_time()
+      // raised to the fifth power, no pow in a lane); a slower one stays per step throughout.
+      const double nd = kResolvedSteps * dt, nd5 = nd * nd * nd * nd * nd;
+      const bool impact = rate * R_eff * b.E_star[c] * b.E_star[c] * nd5 > kHertzTime5 * m_eff * m_eff;
+      sub = eligible && (fresh ? impact : left > 0.0);
+      const double jimp = eligible && !fresh && left == 0.0 ? -0.5 * dt * fn : 0.0;
+      b.steps_left[c] = sub ? left - 1.0 : -1.0;
+      b.sub[c] = sub ? 1.0 : 0.0;
+      b.impulse[c] = (sub || jimp != 0.0) ? 1.0 : 0.0;
+      b.jx[c] = jimp * nrm[0], b.jy[c] = jimp * nrm[1], b.jz[c] = jimp * nrm[2];
+      b.px[c] = 0.0, b.py[c] = 0.0, b.pz[c] = 0.0;
+      b.fstep[c] = 0.0;
+    }
+    const double fn_now = sub ? 0.0 : fn;
+    const double f[3] = {touching ? fn_now * nrm[0] + ft[0] : 0.0, touching ? fn_now * nrm[1] + ft[1] : 0.0,
+                         touching ? fn_now * nrm[2] + ft[2] : 0.0};
     b.fx[c] = f[0];
     b.fy[c] = f[1];
     b.fz[c] = f[2];
@@ -100,12 +201,16 @@ template <bool kArms, bool kWall, bool kCohesive>
     b.touching[c] = touching ? 1.0 : 0.0;
     over += touching && delta > overlap_limit * (kWall ? b.ri[c] : std::min(b.ri[c], b.rj[c]));
   }
+  if constexpr (kSub) substep_lanes<kWall>(b, n, dt);
   return over;
 }
 
-#define PB_BATCH_CLONE(name, arms, wall, cohesive) \
-  PB_VECTOR_CLONES int name(PairBatch& b, int n, double dt, double overlap_limit) { \
-    return batch_lanes<arms, wall, cohesive>(b, n, dt, overlap_limit); \
+#define PB_BATCH_CLONE(name, arms, wall, cohesive)                                                  \
+  PB_VECTOR_CLONES int name(PairBatch& b, int n, double dt, double overlap_limit) {                  \
+    return batch_lanes<arms, wall, cohesive, false>(b, n, dt, overlap_limit);                       \
+  }                                                                                                  \
+  PB_VECTOR_CLONES int name##_sub(PairBatch& b, int n, double dt, double overlap_limit) {           \
+    return batch_lanes<arms, wall, cohesive, true>(b, n, dt, overlap_limit);                        \
   }
 PB_BATCH_CLONE(batch_spheres, false, false, false)
 PB_BATCH_CLONE(batch_with_arms, true, false, false)
@@ -119,12 +224,21 @@ PB_BATCH_CLONE(cohesive_walls_with_arms, true, true, true)
 
 }  // namespace
 
-int hertz_mindlin_wall_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms, bool cohesive) {
+int hertz_mindlin_wall_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms, bool cohesive,
+                             bool substep) {
+  if (substep) {
+    if (cohesive) return arms ? cohesive_walls_with_arms_sub(b, n, dt, overlap_limit) : cohesive_walls_sub(b, n, dt, overlap_limit);
+    return arms ? batch_walls_with_arms_sub(b, n, dt, overlap_limit) : batch_walls_sub(b, n, dt, overlap_limit);
+  }
   if (cohesive) return arms ? cohesive_walls_with_arms(b, n, dt, overlap_limit) : cohesive_walls(b, n, dt, overlap_limit);
   return arms ? batch_walls_with_arms(b, n, dt, overlap_limit) : batch_walls(b, n, dt, overlap_limit);
 }
 
-int hertz_mindlin_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms, bool cohesive) {
+int hertz_mindlin_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms, bool cohesive, bool substep) {
+  if (substep) {
+    if (cohesive) return arms ? cohesive_with_arms_sub(b, n, dt, overlap_limit) : cohesive_spheres_sub(b, n, dt, overlap_limit);
+    return arms ? batch_with_arms_sub(b, n, dt, overlap_limit) : batch_spheres_sub(b, n, dt, overlap_limit);
+  }
   if (cohesive) return arms ? cohesive_with_arms(b, n, dt, overlap_limit) : cohesive_spheres(b, n, dt, overlap_limit);
   return arms ? batch_with_arms(b, n, dt, overlap_limit) : batch_spheres(b, n, dt, overlap_limit);
 }

@@ -26,6 +26,18 @@ struct PairBatch {
   // in, cohesive batches: jkr = 1 marks a JKR lane (γ > 0), with its bond (1/0) and where
   // its Newton steps start (jkr_start()); out: its new root √a (jkr_steps()).
   alignas(64) double jkr[kSize], jkr_bonded[kSize], jkr_root[kSize], gamma[kSize];
+  // in, sub-stepped normal motion (substep = true): every element's body acceleration over
+  // the last step (all forces; read for the sub-stepped lanes only) and the lanes' elements
+  // (ej: not read for a wall), whether the lane touched at the last force pass (1/0), its own
+  // mean normal force then and its sub-stepped passes left (ContactHistory::fn_step,
+  // sub_steps_left; in/out); out: sub-stepped (1/0), carries an impulse (1/0), the step's
+  // normal impulse on i (j: minus it), its displacement effect (kg m; substep_normal()'s
+  // m*(P − J dt) along n) and the new mean normal force. A sub-stepped lane's normal force
+  // is in these, not in f.
+  const Eigen::Vector3d* acc = nullptr;
+  int ei[kSize], ej[kSize];
+  alignas(64) double ongoing[kSize], fprev[kSize], steps_left[kSize], sub[kSize], impulse[kSize];
+  alignas(64) double jx[kSize], jy[kSize], jz[kSize], px[kSize], py[kSize], pz[kSize], fstep[kSize];
   // out: force on i, torques on i and j about their element centres (contact force and
   // rolling friction), the overlap, and whether the pair touches (1/0).
   alignas(64) double fx[kSize], fy[kSize], fz[kSize];
@@ -47,7 +59,10 @@ struct PairBatch {
 /// cleared ξ. Returns how many lanes overlap by more than overlap_limit × the smaller
 /// radius. `arms`: some lanes are clump elements (reads has/arm; without it every lever is
 /// the sphere's own l = r − δ/2).
-int hertz_mindlin_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms = true, bool cohesive = false);
+/// `substep`: the Hertz lanes of plain spheres (has = 0) take their normal motion from
+/// substep_normal() over the coming step (JKR and clump lanes keep the force at this time).
+int hertz_mindlin_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms = true, bool cohesive = false,
+                        bool substep = false);
 
 /// The same for element–wall contacts (plane and cylinder walls): per lane (dx, dy, dz) is
 /// the unit normal from the wall to the element, rj the centre's distance to the wall, dv
@@ -55,6 +70,6 @@ int hertz_mindlin_batch(PairBatch& b, int n, double dt, double overlap_limit, bo
 /// and mass); mj, ω_j, capj and the j arm are not read, nor tj written (a wall takes no
 /// torque). The overlap limit is relative to ri.
 int hertz_mindlin_wall_batch(PairBatch& b, int n, double dt, double overlap_limit, bool arms = true,
-                             bool cohesive = false);
+                             bool cohesive = false, bool substep = false);
 
 }  // namespace pb::dem

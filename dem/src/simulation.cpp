@@ -99,6 +99,8 @@ int Simulation::Impl::append_body(const Particle& p) {
   b.L.push_back(R * b.inertia.back().asDiagonal() * R.transpose() * p.angular_velocity);
   b.force.push_back(b.mass.back() * sc.gravity);
   b.torque.push_back(Eigen::Vector3d::Zero());
+  b.impulse.push_back(Eigen::Vector3d::Zero());
+  b.shift.push_back(Eigen::Vector3d::Zero());
   body_first.push_back(static_cast<int>(e.size()));
   for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k) {
     e.body.push_back(static_cast<int>(b.size()) - 1);
@@ -143,7 +145,7 @@ void Simulation::Impl::reorder_bodies(const std::vector<int>& order) {
     for (int k = body_first[i], last = body_end(i); k < last; ++k) elements.push_back(k);
   const std::vector<int> rows = listed_rows();
   for (auto* v : {&b.shape, &b.material}) permute(*v, order);
-  for (auto* v : {&b.x, &b.v, &b.omega, &b.L, &b.inertia, &b.force, &b.torque}) permute(*v, order);
+  for (auto* v : {&b.x, &b.v, &b.omega, &b.L, &b.inertia, &b.force, &b.torque, &b.impulse, &b.shift}) permute(*v, order);
   permute(b.id, order);
   permute(b.q, order);
   permute(b.mass, order);
@@ -373,6 +375,9 @@ int Simulation::add_particle(const Particle& p) {
   return i;
 }
 
+Eigen::Vector3d Simulation::total_force(int i) const {
+  return impl_->b.force.at(i) + impl_->b.impulse.at(i) / impl_->dt;
+}
 double Simulation::kinetic_energy() const {
   const auto& b = impl_->b;
   double k = 0.0;

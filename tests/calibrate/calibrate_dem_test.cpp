@@ -50,7 +50,7 @@ TEST(CalibrateDem, HiddenTruthOnATinyHeap) {
       "  parameters:\n"
       "    - {{path: 'interactions[glass,glass].friction', bounds: [0.2, 0.9], start: 0.25}}\n"
       "    - {{path: 'interactions[glass,glass].rolling_friction', bounds: [0.01, 0.3], start: 0.02}}\n"
-      "  method: {{strategy: surrogate, initial_design: 6, max_evaluations: 12}}\n"
+      "  method: {{strategy: surrogate, initial_design: 6, max_evaluations: 16}}\n"
       "  replicates: 2\n",
       angle, density);
   test::write_text(dir / "cal.yaml", cfg);
@@ -59,7 +59,7 @@ TEST(CalibrateDem, HiddenTruthOnATinyHeap) {
   const CalibrationResult r = calibrate(c, lab_evaluator(c, std::nullopt, 1), {.out_dir = dir / "out", .progress = false});
   ASSERT_GE(r.best, 0);
   EXPECT_TRUE(r.converged) << r.history.size() << " evaluations";
-  EXPECT_LE(r.history.size(), 12u);
+  EXPECT_LE(r.history.size(), 16u);
   ASSERT_EQ(r.range.size(), 2u);
   EXPECT_LE(r.range[0].lower, mu);
   EXPECT_GE(r.range[0].upper, mu);

@@ -381,3 +381,84 @@ TEST(ContactLaw, CohesiveBatchKernelsMatchEvaluateContact) {
 }
 
 }  // namespace
+
+namespace {
+
+// One full Hertz impact integrated by substep_normal() in one long call (4000 even
+// sub-steps' worth, as 500 calls of 8) gives the input restitution: the two-body law the
+// engine's sub-stepped lanes integrate is the per-step law's.
+TEST(ContactLaw, SubstepNormalIntegratesAnImpactToItsRestitution) {
+  for (double e : {0.1, 0.5, 0.9}) {
+    const PairLaw p = law(0.0, e);
+    const double R = 2.5e-4, m = 1e-6, v = 0.5;
+    const double tc = hertz_contact_time(m, R, p.E_star, v), h = 4 * tc / 500;
+    double d = 0.0, u = v;
+    for (int k = 0; k < 500 && (k == 0 || d > 0.0); ++k) {
+      const NormalMotion nm = substep_normal<8, false>(p.E_star, p.beta, R, m, d, u, 0.0, h);
+      // Free of other forces, δ moves by u h less the contact's displacement, δ' by −J.
+      d += u * h - nm.P;
+      u -= nm.J;
+    }
+    EXPECT_NEAR(-u / v, e, 0.003 * e) << "e = " << e;
+  }
+}
+
+// The batch kernel with sub-steps: a plain Hertz lane new at this pass and approaching is
+// sub-stepped (its normal force leaves f for the impulse, which substep_normal() from the
+// onset gives), a slow new one, a JKR one and a clump element's are not; a lane whose
+// sub-stepped passes ran out takes back half a step of its force.
+TEST(ContactLaw, BatchKernelSubstepsImpactsOnly) {
+  auto batch = std::make_unique<PairBatch>();
+  PairBatch& b = *batch;
+  const PairLaw p = law(0.0, 0.3);
+  b.fill_law(p);
+  const std::vector<Eigen::Vector3d> acc(8, Eigen::Vector3d::Zero());
+  b.acc = acc.data();
+  const double r = 5e-4, m = 1e-6, dt = 2e-6, delta = 1e-7;
+  const int n = 5;
+  for (int c = 0; c < n; ++c) {
+    b.dx[c] = 0, b.dy[c] = 0, b.dz[c] = 2 * r - delta, b.ri[c] = r, b.rj[c] = r, b.mi[c] = m, b.mj[c] = m;
+    b.dvx[c] = 0, b.dvy[c] = 0, b.dvz[c] = -0.5;  // approaching at 0.5 m/s
+    b.wix[c] = b.wiy[c] = b.wiz[c] = b.wjx[c] = b.wjy[c] = b.wjz[c] = 0;
+    b.xix[c] = b.xiy[c] = b.xiz[c] = 0;
+    b.capi[c] = b.capj[c] = HUGE_VAL;
+    b.aix[c] = b.aiy[c] = b.aiz[c] = b.ajx[c] = b.ajy[c] = b.ajz[c] = 0, b.hasi[c] = 0, b.hasj[c] = 0;
+    b.ei[c] = 2 * c, b.ej[c] = 2 * c + 1, b.ongoing[c] = 0, b.fprev[c] = 0, b.steps_left[c] = 0;
+    b.set_jkr(c, false);
+  }
+  b.dvz[1] = -1e-9;                          // creeping: its Hertz time spans far more than 100 steps
+  b.hasi[2] = 1;                             // a clump element
+  b.ongoing[3] = 1, b.steps_left[3] = 0;     // sub-stepped until the last pass
+  b.ongoing[4] = 1, b.steps_left[4] = 3;     // still sub-stepped, not new
+  hertz_mindlin_batch(b, n, dt, 0.3, true, false, true);
+  const double R = r / 2, meff = m / 2, rate = 0.5;
+  const double fn = 4.0 / 3.0 * p.E_star * std::sqrt(R) * delta * std::sqrt(delta) -
+                    2.0 * kSqrt5over6 * p.beta * std::sqrt(2.0 * p.E_star * std::sqrt(R * delta) * meff) * rate;
+  // Lane 0: from the onset a time δ/δ' ago.
+  const double tau = delta / rate;
+  const NormalMotion nm = substep_normal<8, true>(p.E_star, p.beta, R, meff, 0.0, rate, 0.0, dt + tau);
+  EXPECT_EQ(b.sub[0], 1.0);
+  EXPECT_NEAR(b.jz[0], meff * nm.J, 1e-12 * meff * nm.J);
+  EXPECT_NEAR(b.pz[0], meff * (nm.P - dt * nm.J), 1e-9 * std::abs(meff * (nm.P - dt * nm.J)));
+  EXPECT_NEAR(b.fz[0], 0.0, 1e-15);  // no normal force per step
+  EXPECT_GT(b.steps_left[0], 10.0);  // its impact: twice its Hertz time
+  EXPECT_LT(b.steps_left[0], 2.0 * hertz_contact_time(meff, R, p.E_star, rate) / dt);
+  // Lanes 1 and 2: per step, the force in f.
+  for (int c : {1, 2}) {
+    EXPECT_EQ(b.sub[c], 0.0) << c;
+    EXPECT_EQ(b.steps_left[c], -1.0) << c;
+    EXPECT_GT(b.fz[c], 0.0) << c;
+    EXPECT_EQ(b.jz[c], 0.0) << c;
+  }
+  // Lane 3: per step from now, taking back F dt/2.
+  EXPECT_EQ(b.sub[3], 0.0);
+  EXPECT_NEAR(b.fz[3], fn, 1e-9 * fn);
+  EXPECT_NEAR(b.jz[3], -0.5 * dt * fn, 1e-9 * dt * fn);
+  // Lane 4: sub-stepped, one pass fewer left.
+  EXPECT_EQ(b.sub[4], 1.0);
+  EXPECT_EQ(b.steps_left[4], 2.0);
+  const NormalMotion on = substep_normal<4, false>(p.E_star, p.beta, R, meff, delta, rate, 0.0, dt);
+  EXPECT_NEAR(b.jz[4], meff * on.J, 1e-12 * meff * on.J);
+}
+
+}  // namespace

@@ -69,6 +69,8 @@ TEST(ScenarioFile, TheDocumentedKeysLoad) {
   EXPECT_EQ(s.walls[1].kind, Wall::Kind::mesh);  // a rectangle is a two-triangle mesh
   EXPECT_EQ(s.walls[1].mesh.faces.size(), 2u);
   EXPECT_GT(resolve_time_step(s), 0.0);
+  EXPECT_TRUE(s.substep_normal);  // the default
+  EXPECT_FALSE(load_text(dir, replace(kGood, "seed: 3", "seed: 3\nnormal_integration: verlet")).substep_normal);
   // Rayleigh step of the smallest element sphere (0.4 mm), thesis eq. 3.3.
   EXPECT_NEAR(resolve_time_step(s), 0.2 * rayleigh_time(0.4e-3, s.materials.material(0)), 1e-15);
 }
@@ -129,6 +131,8 @@ TEST(ScenarioFile, BadInputNamesFileAndKey) {
   pb::test::TempDir dir;
   expect_error(dir, replace(kGood, "seed: 3", "seed: 3\ncolour: red"), "colour: unknown key");
   expect_error(dir, replace(kGood, "duration: 0.01", "duration: soon"), "duration: must be a number");
+  expect_error(dir, replace(kGood, "seed: 3", "seed: 3\nnormal_integration: rk4"),
+               "normal_integration: must be substeps or verlet, not 'rk4'");
   // A byte that is not UTF-8 (found by fuzz_scenario: it reached the error message as an
   // "internal error" from the JSON library).
   expect_error(dir, replace(kGood, "duration: 0.01", "duration: \x85.01"), "not UTF-8 text");

@@ -219,7 +219,7 @@ TEST(MeshWall, NormalForceIsSmoothAcrossASharedEdge) {
   while (sim.time() < 0.05) {
     sim.step();
     const auto& x = sim.bodies().x[0];
-    const double fz = sim.bodies().force[0].z() + mass * kG;  // contact force only
+    const double fz = sim.total_force(0).z() + mass * kG;  // contact force only
     fmin = std::min(fmin, fz);
     fmax = std::max(fmax, fz);
     (x.y() > x.x() ? crossed_before : crossed_after) = true;

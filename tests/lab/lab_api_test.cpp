@@ -1,6 +1,8 @@
 // The lab tests called in-process through the typed API: results that hold physically, no
 // files without an output folder, and the same numbers as the CLI.
 #include <gtest/gtest.h>
+
+#include <numbers>
 #include <unistd.h>
 
 #include <cmath>
@@ -129,11 +131,16 @@ TEST(LabApi, HeapSegregationSectionAnalysesTheFinalState) {
   EXPECT_NEAR(s["front_view"]["materials"]["glass"]["mean"].get<double>() +
                   s["front_view"]["materials"]["blue"]["mean"].get<double>(),
               1.0, 1e-9);
-  // The whole heap's number fraction is the heap's (identical beads: its mass fraction).
+  // The whole heap's number fraction is that of its bins in use, and those hold the heap's
+  // beads but the few in bins dropped for holding fewer than min_particles (2) beads.
   const auto whole = nlohmann::json::parse(test::read_text(dir / "out/segregation/whole.json"));
   EXPECT_EQ(whole["particles_outside_region"].get<long>(), 0);
-  EXPECT_NEAR(whole["materials"]["glass"]["number"]["P"].get<double>(), r.mass_by_material.at("glass") / r.heap_mass,
-              1e-9);
+  double glass = 0, beads = 0;
+  for (const auto& bin : whole["bin_counts"]) glass += bin["number"]["glass"].get<double>(), beads += bin["particles"].get<double>();
+  EXPECT_NEAR(whole["materials"]["glass"]["number"]["P"].get<double>(), glass / beads, 1e-12);
+  const double heap_beads = r.heap_mass / (2500 * 4.0 / 3.0 * std::numbers::pi * 1e-9);
+  EXPECT_LE(beads, heap_beads + 1e-6);
+  EXPECT_GE(beads, heap_beads - whole["bins_dropped"].get<double>() - 1e-6);
   ASSERT_EQ(s["layers"].size(), 2u);
   EXPECT_NEAR(s["layer_thickness"].get<double>(), 0.008, 1e-12);
   for (const char* f : {"segregation.json", "front_id.png", "front.json", "front_map_blue.png", "layers.png", "whole.png"})

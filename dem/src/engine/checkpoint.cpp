@@ -22,7 +22,7 @@ namespace pb::dem {
 
 namespace {
 
-constexpr char kMagic[8] = {'P', 'B', 'D', 'E', 'M', 'C', 'K', '7'};
+constexpr char kMagic[8] = {'P', 'B', 'D', 'E', 'M', 'C', 'K', '8'};
 
 /// The fixed part after the magic: what the payload must hash to, and whose it is.
 struct Header {
@@ -55,7 +55,7 @@ struct Fnv1a {
 /// Not its duration or outputs, which a resumed run may change.
 std::uint64_t scenario_fingerprint(const Scenario& s) {
   Fnv1a f;
-  f.add(s.seed), f.add(s.gravity), f.add(s.time_step), f.add(s.rayleigh_fraction);
+  f.add(s.seed), f.add(s.gravity), f.add(s.time_step), f.add(s.rayleigh_fraction), f.add(s.substep_normal);
   const int nm = static_cast<int>(s.materials.size());
   f.add(nm);
   for (int a = 0; a < nm; ++a) {
@@ -172,6 +172,7 @@ void archive_state(Archive& ar, State& m, std::string& rng_text) {
   auto& b = m.b;
   ar.vec(b.id), ar.vec(b.shape), ar.vec(b.material), ar.vec(b.x), ar.vec(b.v), ar.vec(b.omega);
   ar.vec(b.L), ar.vec(b.q), ar.vec(b.mass), ar.vec(b.inertia), ar.vec(b.scale), ar.vec(b.force), ar.vec(b.torque);
+  ar.vec(b.impulse), ar.vec(b.shift);
   ar.vec(m.e.body), ar.vec(m.e.x), ar.vec(m.e.r), ar.vec(m.e_local), ar.vec(m.body_first);
   ar.vec(m.nl.offset), ar.vec(m.nl.j), ar.vec(m.nl.history), ar.vec(m.nl.active), ar.vec(m.nl.ref_x);
   ar.vec(m.plane_history);
@@ -212,7 +213,7 @@ std::string inconsistency(const State& m) {
   const std::size_t nb = b.id.size(), ne = m.e.body.size();
   for (std::size_t n : {b.shape.size(), b.material.size(), b.x.size(), b.v.size(), b.omega.size(), b.L.size(), b.q.size(),
                         b.mass.size(), b.inertia.size(), b.scale.size(), b.force.size(), b.torque.size(),
-                        m.body_first.size()})
+                        b.impulse.size(), b.shift.size(), m.body_first.size()})
     if (n != nb) return "body arrays of different lengths";
   for (std::size_t n : {m.e.x.size(), m.e.r.size(), m.e_local.size(), m.mesh_candidates.size(), m.mesh_memory.size()})
     if (n != ne) return "element arrays of different lengths";

@@ -132,6 +132,9 @@ struct Simulation::Impl {
   std::vector<int> elem_material;            // per element: its body's material
   std::vector<int> elem_has_arm;             // per element: 1 for a clump element (int: see collect_pairs)
   std::vector<Eigen::Vector3d> elem_arm;     // per element: centre − body centre (clumps; refreshed each step)
+  // Per element: its body's acceleration over the last step, all forces (F/m + impulse/(m dt));
+  // the other accelerations a sub-stepped normal contact sees (plain spheres; 0 for clumps).
+  std::vector<Eigen::Vector3d> elem_acc;
   std::vector<double> inv_mass;              // per body
   std::vector<Eigen::Vector3d> inv_inertia;  // per body, principal
   bool derived_stale = true;                 // bodies added/removed/loaded since the last refresh
@@ -183,6 +186,7 @@ struct Simulation::Impl {
 
   // ---- thread shares and per-thread buffers ------------------------------------------
   std::vector<std::vector<Eigen::Vector3d>> tf, tt;  // per-thread force/torque buffers
+  std::vector<std::vector<Eigen::Vector3d>> tj, tp;  // and the sub-stepped normal impulses and displacements
   std::vector<std::vector<PairRef>> pair_refs;       // per-thread pairs in contact this step
   std::vector<std::unique_ptr<PairBatch>> batches;   // per-thread SoA batch for the pair kernel
   std::vector<std::unique_ptr<PairBatch>> wall_batches;  // and for the wall kernel
@@ -264,6 +268,8 @@ struct Simulation::Impl {
   struct Sink {
     Eigen::Vector3d* F;
     Eigen::Vector3d* T;
+    Eigen::Vector3d* J;  // sub-stepped normal impulses [N s]
+    Eigen::Vector3d* P;  // and their displacement effect [kg m]
     std::size_t contacts = 0;
     double limit = 0.0;  // max_overlap
     double worst = 0.0;  // largest overlap/radius seen beyond the limit
@@ -294,7 +300,8 @@ struct Simulation::Impl {
   void build_plane_candidates();
   void list_wall_elements();
   void add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d& normal, double gap, const Eigen::Vector3d& wall_v,
-                     const Eigen::Vector3d& wall_w, const PairLaw& law, const ContactHistory& h, long tag) const;
+                     const Eigen::Vector3d& wall_w, const PairLaw& law, const ContactHistory& h, long tag,
+                     bool ongoing) const;
   template <class Done>
   void flush_wall_lanes(WallLanes& w, Sink& sink, Done&& done) const;
   void plane_contacts(int begin, int end, Sink& sink, PairBatch& pb);

@@ -49,6 +49,8 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
   const int team = parallel ? team_size(threads) : 1;
   tf.resize(threads);
   tt.resize(threads);
+  tj.resize(threads);
+  tp.resize(threads);
   pair_refs.resize(threads);
   share_kinetic.assign(threads, 0.0);
   while (static_cast<int>(batches.size()) < threads) batches.push_back(std::make_unique<PairBatch>());
@@ -67,11 +69,12 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
   for (int tid = omp_get_thread_num(); tid < threads; tid += omp_get_num_threads()) {  // share tid, in order
     double kinetic = 0.0;
     const int begin = part.first[tid], end = part.first[tid + 1];
-    tf[tid].resize(ne);
-    tt[tid].resize(ne);
-    std::fill(tf[tid].begin() + begin, tf[tid].begin() + part.written_end[tid], Eigen::Vector3d::Zero());
-    std::fill(tt[tid].begin() + begin, tt[tid].begin() + part.written_end[tid], Eigen::Vector3d::Zero());
-    Sink sink{tf[tid].data(), tt[tid].data()};
+    for (auto* buf : {&tf, &tt, &tj, &tp}) {
+      auto& mine = (*buf)[tid];
+      mine.resize(ne);
+      std::fill(mine.begin() + begin, mine.begin() + part.written_end[tid], Eigen::Vector3d::Zero());
+    }
+    Sink sink{tf[tid].data(), tt[tid].data(), tj[tid].data(), tp[tid].data()};
     sink.limit = sc.max_overlap;
     std::vector<MeshTouch> touches;
     std::vector<MeshContactMemory> memory;
@@ -94,6 +97,8 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
         for (int ib = c0, k = body_first[c0]; ib < c1; ++ib, ++k) {
           b.force[ib] = b.mass[ib] * sc.gravity + thread_sum(tf, k);
           b.torque[ib] = thread_sum(tt, k);
+          b.impulse[ib] = thread_sum(tj, k);
+          b.shift[ib] = thread_sum(tp, k);
         }
         if (kick > 0.0) kinetic += kick_spheres(sphere_run(c0, c1, false), kick, &b.mass[c0]);
       }

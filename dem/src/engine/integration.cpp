@@ -34,6 +34,7 @@ void Simulation::Impl::refresh_body_constants() {
   kin.resize(e.size());
   elem_material.resize(e.size());
   elem_arm.assign(e.size(), Eigen::Vector3d::Zero());
+  elem_acc.assign(e.size(), Eigen::Vector3d::Zero());
   elem_has_arm.resize(e.size());
   for (int k = 0; k < static_cast<int>(e.size()); ++k) {
     elem_material[k] = b.material[e.body[k]];
@@ -64,6 +65,7 @@ void Simulation::Impl::refresh_records(int i, const Eigen::Matrix3d* R) {  // R:
     r.m = b.mass[i];
     r.roll_cap = cap;
   }
+  if (sphere) elem_acc[first] = (b.force[i] + b.impulse[i] / dt) * inv_mass[i];
 }
 
 void Simulation::Impl::refresh_all_records() {
@@ -131,6 +133,7 @@ SphereRun Simulation::Impl::sphere_run(int lo, int hi, bool track) {
   r.v = b.v[lo].data(), r.L = b.L[lo].data(), r.x = b.x[lo].data(), r.omega = b.omega[lo].data();
   r.q = b.q[lo].coeffs().data();
   r.force = b.force[lo].data(), r.torque = b.torque[lo].data();
+  r.impulse = b.impulse[lo].data(), r.shift = b.shift[lo].data(), r.acc = elem_acc[k].data();
   r.inv_mass = &inv_mass[lo], r.inertia = b.inertia[lo].data(), r.inv_inertia = inv_inertia[lo].data();
   r.ex = e.x[k].data(), r.ref_x = track ? nl.ref_x[k].data() : nullptr, r.radius = &e.r[k];
   r.xr = &xr[k], r.kin = &kin[k];

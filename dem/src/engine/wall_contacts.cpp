@@ -45,7 +45,7 @@ void Simulation::Impl::list_wall_elements() {
 /// contacts that are apart (for JKR: apart and not bonded).
 void Simulation::Impl::add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d& normal, double gap, const Eigen::Vector3d& wall_v,
                                      const Eigen::Vector3d& wall_w, const PairLaw& law, const ContactHistory& h,
-                                     long tag) const {
+                                     long tag, bool ongoing) const {
   PairBatch& pb = *w.pb;
   const int n = w.n++;
   if (law.gamma > 0.0) {
@@ -67,6 +67,11 @@ void Simulation::Impl::add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d&
   pb.xix[n] = xi.x(), pb.xiy[n] = xi.y(), pb.xiz[n] = xi.z();
   pb.wjx[n] = wall_w.x(), pb.wjy[n] = wall_w.y(), pb.wjz[n] = wall_w.z();
   pb.capi[n] = ki.roll_cap;
+  if (sc.substep_normal) {
+    pb.acc = elem_acc.data();
+    pb.ei[n] = i;
+    pb.ongoing[n] = ongoing, pb.fprev[n] = h.fn_step, pb.steps_left[n] = h.sub_steps_left;
+  }
   if (wall_w.squaredNorm() > 0.0) {  // the cap I|ω|/dt taken for the spin relative to the wall
     const double w2 = ki.w.squaredNorm();
     pb.capi[n] = w2 > 0.0 ? ki.roll_cap * std::sqrt((ki.w - wall_w).squaredNorm() / w2) : 0.0;
@@ -84,7 +89,7 @@ void Simulation::Impl::add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d&
 template <class Done>
 void Simulation::Impl::flush_wall_lanes(WallLanes& w, Sink& sink, Done&& done) const {
   PairBatch& pb = *w.pb;
-  if (hertz_mindlin_wall_batch(pb, w.n, dt, sink.limit, w.arms, w.cohesive) > 0)
+  if (hertz_mindlin_wall_batch(pb, w.n, dt, sink.limit, w.arms, w.cohesive, sc.substep_normal) > 0)
     for (int c = 0; c < w.n; ++c)
       if (pb.touching[c] != 0.0) sink.overlap(pb.delta[c], pb.ri[c]);
   for (int c = 0; c < w.n; ++c) {
@@ -92,11 +97,19 @@ void Simulation::Impl::flush_wall_lanes(WallLanes& w, Sink& sink, Done&& done) c
     const bool touching = pb.touching[c] != 0.0;
     if (w.cohesive && pb.jkr[c] != 0.0) jkr_keep(w.history[c], touching, pb.jkr_root[c]);
     w.history[c].xi = {pb.xix[c], pb.xiy[c], pb.xiz[c]};
+    if (sc.substep_normal && touching) {
+      w.history[c].fn_step = static_cast<float>(pb.fstep[c]);
+      w.history[c].sub_steps_left = static_cast<std::int32_t>(pb.steps_left[c]);
+    }
     done(w.tag[c], i, w.history[c], touching);
     if (!touching) continue;
     ++sink.contacts;
     sink.F[i] += Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
     sink.T[i] += Eigen::Vector3d(pb.tix[c], pb.tiy[c], pb.tiz[c]);
+    if (sc.substep_normal && pb.impulse[c] != 0.0) {
+      sink.J[i] += Eigen::Vector3d(pb.jx[c], pb.jy[c], pb.jz[c]);
+      sink.P[i] += Eigen::Vector3d(pb.px[c], pb.py[c], pb.pz[c]);
+    }
   }
   w.n = 0;
   w.cohesive = false;
@@ -132,7 +145,8 @@ void Simulation::Impl::plane_contacts(int begin, int end, Sink& sink, PairBatch&
       }
       // The wall's material velocity at the contact point x − n gap (v + ω × r; ω = 0 unless it spins).
       const Eigen::Vector3d wall_v = plane_velocity[p] + plane_spin[p].cross(x - gap * normal - plane_pivot[p]);
-      add_wall_lane(w, i, normal, gap, wall_v, plane_spin[p], law, plane_history[slot], static_cast<long>(slot));
+      add_wall_lane(w, i, normal, gap, wall_v, plane_spin[p], law, plane_history[slot], static_cast<long>(slot),
+                    plane_active[slot] != 0);
       if (w.n == PairBatch::kSize) flush_wall_lanes(w, sink, done);
     }
   }
@@ -204,6 +218,7 @@ void Simulation::Impl::mesh_contacts(int begin, int end, Sink& sink, PairBatch& 
         const Eigen::Vector3d n_rest = (p - tch.cp.point) / tch.distance;
         const Eigen::Vector3d n = turns ? Eigen::Vector3d(mesh_rot[m] * n_rest) : n_rest;
         ContactHistory h;
+        bool ongoing = same[t] >= 0;  // touching at the last pass (this triangle or a neighbour)
         if (same[t] >= 0) h = old[same[t]].history;
         for (std::size_t o = 0; o < old.size() && same[t] < 0; ++o)
           if (!inherited[o] && memory_mesh(old[o].key) == static_cast<long>(m) &&
@@ -211,13 +226,14 @@ void Simulation::Impl::mesh_contacts(int begin, int end, Sink& sink, PairBatch& 
             h = old[o].history;
             h.xi = rotated_into_plane(h.xi, n);
             inherited[o] = 1;
+            ongoing = true;
             break;
           }
         const double delta = pi.r - tch.distance;
         if (contact_apart(delta, law) && !h.bonded) continue;
         const Eigen::Vector3d wall_v =
             turns ? Eigen::Vector3d(mesh_velocity[m] + mesh_spin[m].cross(x - tch.distance * n - mesh_pivot[m])) : mesh_velocity[m];
-        add_wall_lane(w, i, n, tch.distance, wall_v, mesh_spin[m], law, h, key);
+        add_wall_lane(w, i, n, tch.distance, wall_v, mesh_spin[m], law, h, key, ongoing);
         if (w.n == PairBatch::kSize) flush_wall_lanes(w, sink, done);
       }
     }

@@ -13,7 +13,7 @@ namespace pb::dem {
 Scenario read_scenario(const ConfigNode& root, const std::string& lab_section) {
   if (!root.is_map()) root.fail("(top level)", "must be a mapping of keys");
   std::vector<std::string> keys = {"seed",      "gravity", "time_step", "duration", "materials", "interactions", "shapes",
-                                   "particles", "factories", "walls",   "output",   "domain",    "max_overlap"};
+                                   "particles", "factories", "walls",   "output",   "domain",    "max_overlap", "normal_integration"};
   if (!lab_section.empty()) keys.push_back(lab_section);
   root.allow(keys);
   const bool lab = !lab_section.empty();
@@ -38,6 +38,12 @@ Scenario read_scenario(const ConfigNode& root, const std::string& lab_section) {
   }
   s.duration = root.has("duration") || !lab ? root.number("duration") : 1e9;
   s.max_overlap = root.number("max_overlap", s.max_overlap);
+  if (root.has("normal_integration")) {
+    const std::string ni = root.text("normal_integration");
+    if (ni != "substeps" && ni != "verlet")
+      root.fail("normal_integration", fmt::format("must be substeps or verlet, not '{}'", ni));
+    s.substep_normal = ni == "substeps";
+  }
   read_materials(root, s);
   read_shapes(root, s);
   read_bodies(root, s);

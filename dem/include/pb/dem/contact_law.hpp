@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "pb/dem/material.hpp"
@@ -133,7 +134,53 @@ struct ContactHistory {
   Eigen::Vector3d xi = Eigen::Vector3d::Zero();  ///< tangential spring displacement [m]
   bool bonded = false;                           ///< JKR contact formed and not yet broken
   float jkr_root = 0.0f;                         ///< JKR: √a of the last step, the next solve's start
+  float fn_step = 0.0f;           ///< sub-stepped normal motion: its mean normal force over the last step [N]
+  std::int32_t sub_steps_left = 0;  ///< passes it is still sub-stepped (−1: no longer)
 };
+
+/// A Hertz contact's normal motion over the coming step as a two-body problem: the overlap
+/// δ'' = −F_n(δ, δ')/m* + g, F_n = 4/3 E*√R* δ^{3/2} − 2√(5/6) β √(S_n m*) δ' (thesis eq.
+/// 3.14–3.16, S_n = 2E*√(R*δ); no force for δ <= 0), g the pair's other accelerations along
+/// the normal, integrated from (δ₀, δ'₀) over T in kSteps velocity-Verlet steps (a
+/// compile-time count, so that a vectorised loop over contacts stays straight-line code).
+/// kOnset: δ₀ = 0, the contact's first step taken back to where it began; the damper then
+/// grows as t^{1/4}, and the steps grow as 2k + 1 (short first), else they are even.
+/// Returns the velocity change of δ' the contact causes (J, > 0 pushes apart) and its
+/// position effect ∫₀ᵀ J(t) dt (P). The engine applies m*J as the step's normal impulse and
+/// m*P as the displacement beyond it: with ~13 steps per contact (20 % of the Rayleigh time)
+/// one evaluation per step is off the input restitution by up to 10 % for e = 0.1,
+/// depending on where in a step the contact starts; 8 steps at the onset and 4 after keep
+/// it within 0.5 % (docs/dem.md).
+struct NormalMotion {
+  double J = 0.0, P = 0.0;
+};
+template <int kSteps, bool kOnset>
+[[gnu::always_inline]] inline NormalMotion substep_normal(double E_star, double beta, double R_eff, double m_eff,
+                                                          double delta, double rate, double g, double T) {
+  // F/m* = k_el δ^{3/2} + k_d δ^{1/4} δ', with k_d = −2√(5/6) β √(2E* m*) R*^{1/4} / m*.
+  const double inv_m = 1.0 / m_eff;
+  const double k_el = 4.0 / 3.0 * E_star * std::sqrt(R_eff) * inv_m;
+  const double k_d = -2.0 * kSqrt5over6 * beta * std::sqrt(2.0 * E_star * m_eff * std::sqrt(R_eff)) * inv_m;
+  auto accel = [&](double d, double u) {  // F_n/m*, 0 when apart
+    const double dp = d > 0.0 ? d : 0.0;
+    const double s = std::sqrt(dp);
+    return k_el * dp * s + k_d * std::sqrt(s) * u;
+  };
+  double d = delta, u = rate, J = 0.0, P = 0.0;
+  double fa = accel(d, u);
+#pragma GCC unroll 8
+  for (int k = 0; k < kSteps; ++k) {
+    const double h = kOnset ? T * (2 * k + 1) / (kSteps * kSteps) : T / kSteps;
+    const double d1 = d + h * u + 0.5 * h * h * (g - fa);
+    const double fb = accel(d1, u + h * (g - fa));
+    P += h * J + 0.5 * h * h * fa;
+    J += 0.5 * h * (fa + fb);
+    u += h * (g - 0.5 * (fa + fb));
+    d = d1;
+    fa = fb;
+  }
+  return {J, P};
+}
 
 /// The normal state of a JKR contact at overlap δ: touching while bonded (the bond forms at
 /// δ >= 0) and not broken (δ >= δ_c); the root s = √a after three Newton steps from `start`

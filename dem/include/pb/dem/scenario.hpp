@@ -122,6 +122,11 @@ struct Scenario {
   Output output;
   std::optional<Eigen::AlignedBox3d> domain;  ///< particles leaving it are removed
   double max_overlap = 0.3;       ///< blow-up check: overlap / radius
+  /// Hertz contacts between plain spheres and of spheres with walls: the normal motion over
+  /// each step sub-stepped as a two-body problem (substep_normal(): the input restitution
+  /// within 0.5 % at 20 % of the Rayleigh time), or one force evaluation per step (false: the
+  /// velocity-Verlet force of LIGGGHTS and EDEM). JKR and clump contacts are always the latter.
+  bool substep_normal = true;
   /// Checks cross-references and values; throws pb::Error naming the key.
   void check() const;
   /// Index of the shape named `name`, or −1.

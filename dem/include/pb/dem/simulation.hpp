@@ -25,7 +25,10 @@ struct BodyState {
   std::vector<double> mass;
   std::vector<Eigen::Vector3d> inertia;       ///< principal moments [kg m²]
   std::vector<double> scale;                  ///< size factor of its shape (1: as defined)
-  std::vector<Eigen::Vector3d> force, torque; ///< last evaluated totals (incl. gravity)
+  std::vector<Eigen::Vector3d> force, torque; ///< last evaluated totals (incl. gravity), without:
+  /// the normal impulses of the sub-stepped contacts over the coming step [N s], and their
+  /// displacement effect beyond it [kg m] (Scenario::substep_normal; zero for clumps)
+  std::vector<Eigen::Vector3d> impulse, shift;
   std::size_t size() const { return id.size(); }
 };
 
@@ -65,6 +68,9 @@ class Simulation {
   const BodyState& bodies() const;
   const ElementState& elements() const;
   const RunStats& stats() const;
+  /// The force on body i over the last step, every contact in [N]: force + impulse/dt
+  /// (BodyState::force leaves out the sub-stepped normal contacts).
+  Eigen::Vector3d total_force(int i) const;
   /// Translational + rotational kinetic energy [J].
   double kinetic_energy() const;
   /// Total angular momentum about the origin [kg m²/s].
