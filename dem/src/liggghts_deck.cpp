@@ -107,6 +107,9 @@ DeckReport write_liggghts_deck(const Scenario& s, const std::filesystem::path& d
                     "final.dump --deck {} -o spheres.csv\n",
                     dir.filename().string(), dir.filename().string());
   for (const auto& w : rep.warnings) in << "# WARNING: " << w << "\n";
+  if (s.substep_normal)
+    in << "# LIGGGHTS evaluates each contact once per step: compare with powderbench's normal_integration: verlet "
+          "(its default sub-steps impacts)\n";
   in << "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n";
   in << fmt::format("region domain block {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} units box\n", domain.min().x(),
                     domain.max().x(), domain.min().y(), domain.max().y(), domain.min().z(), domain.max().z());

@@ -3,6 +3,7 @@
 #include "pb/lab/study.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <chrono>
 #include <cmath>
@@ -171,9 +172,11 @@ std::string markdown(const Case& c, const StudyOptions& o, const nlohmann::json&
                       fmt_value(v.at("particles").get<double>()), fmt_value(v.at("heap_wall_seconds").get<double>()),
                       v.contains("vibrate_wall_seconds") ? fmt_value(v["vibrate_wall_seconds"].get<double>()) : "—");
   }
-  md << fmt::format("\nWall times are means per replicate on this machine ({} threads requested; 0 = all "
-                    "cores this process may use); total {:.0f} s.\n\n",
-                    o.run.threads, study.at("wall_seconds").get<double>());
+  // The team the runs had: --threads, else OpenMP's default (OMP_NUM_THREADS or the cores
+  // this process may use).
+  const int threads = o.run.threads > 0 ? o.run.threads : omp_get_max_threads();
+  md << fmt::format("\nWall times are means per replicate on this machine ({} thread{}); total {:.0f} s.\n\n",
+                    threads, threads == 1 ? "" : "s", study.at("wall_seconds").get<double>());
   md << "## Ours and the thesis\n\n"
         "| quantity | variant | ours (mean ± std) | thesis | difference | source |\n|---|---|---|---|---|---|\n";
   for (const auto& r : study.at("comparison")) {
