@@ -26,6 +26,29 @@ namespace {
 constexpr double kResolvedSteps = 100.0;
 constexpr double kHertzTime5 = 2.87 * 2.87 * 2.87 * 2.87 * 2.87;
 
+/// Lane c's contact geometry: the unit normal (j → i; a wall: given, towards the element),
+/// the overlap, R* and m* (a wall: the element's radius and mass).
+struct LaneGeometry {
+  double n[3], delta, R_eff, m_eff;
+};
+template <bool kWall>
+[[gnu::always_inline]] inline LaneGeometry lane_geometry(const PairBatch& b, int c) {
+  LaneGeometry g;
+  if constexpr (kWall) {
+    g.n[0] = b.dx[c], g.n[1] = b.dy[c], g.n[2] = b.dz[c];
+    g.delta = b.ri[c] - b.rj[c];  // rj: the centre's distance to the wall
+    g.R_eff = b.ri[c], g.m_eff = b.mi[c];
+  } else {
+    const double d2 = b.dx[c] * b.dx[c] + b.dy[c] * b.dy[c] + b.dz[c] * b.dz[c];
+    const double dist = std::sqrt(d2);
+    const double inv = 1.0 / dist;
+    g.n[0] = b.dx[c] * inv, g.n[1] = b.dy[c] * inv, g.n[2] = b.dz[c] * inv;
+    g.delta = b.ri[c] + b.rj[c] - dist;
+    g.R_eff = b.ri[c] * b.rj[c] / (b.ri[c] + b.rj[c]), g.m_eff = b.mi[c] * b.mj[c] / (b.mi[c] + b.mj[c]);
+  }
+  return g;
+}
+
 /// The sub-stepped lanes of a batch (sub = 1): packed, their normal state found again from
 /// the inputs (n, δ, δ' = −(v_i − v_j)·n: spin adds nothing along n, R*, m*, and g, the
 /// other accelerations along n: the bodies' totals, read here for these lanes only, less the
@@ -48,22 +71,14 @@ template <bool kWall>
   alignas(64) double J[kN], P[kN];
   for (int k = 0; k < m; ++k) {
     const int c = lane[k];
-    double nrm[3], delta;
-    if constexpr (kWall) {
-      nrm[0] = b.dx[c], nrm[1] = b.dy[c], nrm[2] = b.dz[c];
-      delta = b.ri[c] - b.rj[c];
-      R[k] = b.ri[c], mass[k] = b.mi[c];
-    } else {
-      const double dist = std::sqrt(b.dx[c] * b.dx[c] + b.dy[c] * b.dy[c] + b.dz[c] * b.dz[c]);
-      nrm[0] = b.dx[c] / dist, nrm[1] = b.dy[c] / dist, nrm[2] = b.dz[c] / dist;
-      delta = b.ri[c] + b.rj[c] - dist;
-      R[k] = b.ri[c] * b.rj[c] / (b.ri[c] + b.rj[c]), mass[k] = b.mi[c] * b.mj[c] / (b.mi[c] + b.mj[c]);
-    }
+    const LaneGeometry lg = lane_geometry<kWall>(b, c);
+    const double* nrm = lg.n;
+    R[k] = lg.R_eff, mass[k] = lg.m_eff;
     const Eigen::Vector3d n_vec(nrm[0], nrm[1], nrm[2]);
     double ga = b.acc[b.ei[c]].dot(n_vec);
     if constexpr (!kWall) ga -= b.acc[b.ej[c]].dot(n_vec);
     fresh[k] = b.ongoing[c] == 0.0 ? 1.0 : 0.0;
-    E[k] = b.E_star[c], beta[k] = b.beta[c], d0[k] = delta;
+    E[k] = b.E_star[c], beta[k] = b.beta[c], d0[k] = lg.delta;
     rate[k] = -(b.dvx[c] * nrm[0] + b.dvy[c] * nrm[1] + b.dvz[c] * nrm[2]);
     g[k] = -ga + (fresh[k] != 0.0 ? 0.0 : b.fprev[c]) / mass[k];
     nx[k] = nrm[0], ny[k] = nrm[1], nz[k] = nrm[2];
@@ -99,19 +114,10 @@ template <bool kArms, bool kWall, bool kCohesive, bool kSub>
 [[gnu::always_inline]] inline int batch_lanes(PairBatch& b, int n, double dt, double overlap_limit) {
   int over = 0;
   for (int c = 0; c < n; ++c) {
-    double nrm[3], delta;
-    if constexpr (kWall) {
-      nrm[0] = b.dx[c], nrm[1] = b.dy[c], nrm[2] = b.dz[c];
-      delta = b.ri[c] - b.rj[c];  // rj: the centre's distance to the wall
-    } else {
-      const double d2 = b.dx[c] * b.dx[c] + b.dy[c] * b.dy[c] + b.dz[c] * b.dz[c];
-      const double dist = std::sqrt(d2);
-      const double inv = 1.0 / dist;
-      nrm[0] = b.dx[c] * inv, nrm[1] = b.dy[c] * inv, nrm[2] = b.dz[c] * inv;
-      delta = b.ri[c] + b.rj[c] - dist;
-    }
+    const LaneGeometry lg = lane_geometry<kWall>(b, c);
+    const double* nrm = lg.n;
+    const double delta = lg.delta, R_eff = lg.R_eff, m_eff = lg.m_eff;
     const bool jkr = kCohesive && b.jkr[c] != 0.0;
-    const double R_eff = kWall ? b.ri[c] : b.ri[c] * b.rj[c] / (b.ri[c] + b.rj[c]);
     JkrNormal jn;
     if constexpr (kCohesive) {
       jn = jkr_steps(delta, R_eff, b.E_star[c], b.gamma[c], b.jkr_bonded[c] != 0.0, b.jkr_root[c]);  // Hertz lanes: γ = 0, unused
@@ -125,7 +131,6 @@ template <bool kArms, bool kWall, bool kCohesive, bool kSub>
     if constexpr (!kWall) ax += lj * b.wjx[c], ay += lj * b.wjy[c], az += lj * b.wjz[c];
     const double v[3] = {b.dvx[c] - (ay * nrm[2] - az * nrm[1]), b.dvy[c] - (az * nrm[0] - ax * nrm[2]),
                          b.dvz[c] - (ax * nrm[1] - ay * nrm[0])};
-    const double m_eff = kWall ? b.mi[c] : b.mi[c] * b.mj[c] / (b.mi[c] + b.mj[c]);
     const double a_hertz = std::sqrt(R_eff * overlap);
     const double fel_hertz = 4.0 / 3.0 * b.E_star[c] * a_hertz * overlap;  // = 4/3 E* √R* δ^{3/2}
     const double a = jkr ? jn.a : a_hertz, fn_el = jkr ? jn.fn_el : fel_hertz;

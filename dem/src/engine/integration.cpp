@@ -65,7 +65,8 @@ void Simulation::Impl::refresh_records(int i, const Eigen::Matrix3d* R) {  // R:
     r.m = b.mass[i];
     r.roll_cap = cap;
   }
-  if (sphere) elem_acc[first] = (b.force[i] + b.impulse[i] / dt) * inv_mass[i];
+  // As the sphere integrator computes it (F/m + (J/m)/dt), so that either path gives the same bits.
+  if (sphere) elem_acc[first] = b.force[i] * inv_mass[i] + (b.impulse[i] * inv_mass[i]) * (1.0 / dt);
 }
 
 void Simulation::Impl::refresh_all_records() {

@@ -68,7 +68,6 @@ void Simulation::Impl::add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d&
   pb.wjx[n] = wall_w.x(), pb.wjy[n] = wall_w.y(), pb.wjz[n] = wall_w.z();
   pb.capi[n] = ki.roll_cap;
   if (sc.substep_normal) {
-    pb.acc = elem_acc.data();
     pb.ei[n] = i;
     pb.ongoing[n] = ongoing, pb.fprev[n] = h.fn_step, pb.steps_left[n] = h.sub_steps_left;
   }
@@ -89,6 +88,7 @@ void Simulation::Impl::add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d&
 template <class Done>
 void Simulation::Impl::flush_wall_lanes(WallLanes& w, Sink& sink, Done&& done) const {
   PairBatch& pb = *w.pb;
+  pb.acc = elem_acc.data();
   if (hertz_mindlin_wall_batch(pb, w.n, dt, sink.limit, w.arms, w.cohesive, sc.substep_normal) > 0)
     for (int c = 0; c < w.n; ++c)
       if (pb.touching[c] != 0.0) sink.overlap(pb.delta[c], pb.ri[c]);
