@@ -5,8 +5,9 @@
 # from 8 start gaps k/8 v dt (the phase of the first contact step within dt). Prints, per
 # code, dt and e, the largest and the mean |e_out/e - 1| over the speeds and phases. Codes:
 # ours (normal_integration: substeps, the default), ours_verlet (one force evaluation per
-# step), liggghts; CODES="ours" picks some.
-# Usage: [CODES="ours ..."] scripts/restitution_vs_dt.sh [build dir]   (LIGGGHTS via scripts/liggghts_env.sh)
+# step), liggghts; CODES="ours" picks some, FRACS="0.04" other time steps (fractions of T_R),
+# SPEEDS="2" other speeds [m/s].
+# Usage: [CODES="ours ..."] [FRACS=...] [SPEEDS=...] scripts/restitution_vs_dt.sh [build dir]   (LIGGGHTS via scripts/liggghts_env.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PB=$(realpath "${1:-build}")/app/powderbench
@@ -82,11 +83,11 @@ ours_verlet() { NI=verlet ours "$@"; }  # one force evaluation per step, as LIGG
 for code in ${CODES:-ours ours_verlet liggghts}; do
   echo "| $code: dt / T_R | e = 0.1 | e = 0.3 | e = 0.6 | e = 0.9 |"
   echo "|---|---|---|---|---|"
-  for f in 0.02 0.1 0.2; do
+  for f in ${FRACS:-0.02 0.1 0.2}; do
     row="| $(awk -v f=$f 'BEGIN { printf "%g %%", 100 * f }')"
     for e in 0.1 0.3 0.6 0.9; do
       errs=""
-      for v in 0.1 0.5 2; do
+      for v in ${SPEEDS:-0.1 0.5 2}; do
         for k in 0 1 2 3 4 5 6 7; do
           gap=$(awk -v k=$k -v v=$v -v t=$TR -v f=$f 'BEGIN { printf "%.12g", (k + 0.5) / 8 * v * t * f }')
           out=$($code $e $v $f $gap)

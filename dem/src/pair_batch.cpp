@@ -22,8 +22,8 @@ void PairBatch::fill_law(const PairLaw& law) {
 namespace {
 
 /// Steps per contact from which one force evaluation per step keeps the restitution within
-/// about 1 % (docs/dem.md's table), and 2.87⁵ (hertz_contact_time()'s factor).
-constexpr double kResolvedSteps = 100.0;
+/// 0.8 % for e = 0.1–0.9 (docs/dem.md), and 2.87⁵ (hertz_contact_time()'s factor).
+constexpr double kResolvedSteps = 60.0;
 constexpr double kHertzTime5 = 2.87 * 2.87 * 2.87 * 2.87 * 2.87;
 
 /// Lane c's contact geometry: the unit normal (j → i; a wall: given, towards the element),
@@ -64,11 +64,21 @@ template <bool kWall>
   for (int c = 0; c < n; ++c)  // new contacts first, then the ones sub-stepped before
     if (b.sub[c] != 0.0 && b.ongoing[c] == 0.0) lane[m++] = c;
   const int onsets = m;
-  for (int c = 0; c < n; ++c)
+  for (int c = 0; c < n; ++c) {
     if (b.sub[c] != 0.0 && b.ongoing[c] != 0.0) lane[m++] = c;
+    if (b.sub[c] == 0.0 && b.impulse[c] != 0.0) {  // the take-back after the last sub-stepped pass
+      const LaneGeometry lg = lane_geometry<kWall>(b, c);
+      b.jx[c] = b.jn[c] * lg.n[0], b.jy[c] = b.jn[c] * lg.n[1], b.jz[c] = b.jn[c] * lg.n[2];
+      b.px[c] = 0.0, b.py[c] = 0.0, b.pz[c] = 0.0;
+    }
+  }
   if (m == 0) return;
-  alignas(64) double E[kN], beta[kN], R[kN], mass[kN], d0[kN], rate[kN], g[kN], fresh[kN], nx[kN], ny[kN], nz[kN];
-  alignas(64) double J[kN], P[kN];
+  // + kPad: the continuing lanes run in whole vectors (a batch has a few at a time; each is a
+  // long dependent chain, so one vector of them costs about what one lane alone does).
+  constexpr int kPad = 8;
+  alignas(64) double E[kN + kPad], beta[kN + kPad], R[kN + kPad], mass[kN + kPad], d0[kN + kPad], rate[kN + kPad],
+      g[kN + kPad], fresh[kN + kPad], nx[kN], ny[kN], nz[kN];
+  alignas(64) double J[kN + kPad], P[kN + kPad];
   for (int k = 0; k < m; ++k) {
     const int c = lane[k];
     const LaneGeometry lg = lane_geometry<kWall>(b, c);
@@ -89,7 +99,11 @@ template <bool kWall>
     const NormalMotion nm = substep_normal<8, true>(E[k], beta[k], R[k], mass[k], d0[k] - rate[k] * tau, rate[k], g[k], dt + tau);
     J[k] = nm.J, P[k] = nm.P;
   }
-  for (int k = onsets; k < m; ++k) {
+  const int padded = m > onsets ? onsets + (m - onsets + kPad - 1) / kPad * kPad : m;
+  for (int k = m; k < padded; ++k)  // copies of the last lane, their results unused
+    E[k] = E[m - 1], beta[k] = beta[m - 1], R[k] = R[m - 1], mass[k] = mass[m - 1], d0[k] = d0[m - 1],
+    rate[k] = rate[m - 1], g[k] = g[m - 1];
+  for (int k = onsets; k < padded; ++k) {
     const NormalMotion nm = substep_normal<4, false>(E[k], beta[k], R[k], mass[k], d0[k], rate[k], g[k], dt);
     J[k] = nm.J, P[k] = nm.P;
   }
@@ -160,8 +174,7 @@ template <bool kArms, bool kWall, bool kCohesive, bool kSub>
       b.steps_left[c] = sub ? left - 1.0 : -1.0;
       b.sub[c] = sub ? 1.0 : 0.0;
       b.impulse[c] = (sub || jimp != 0.0) ? 1.0 : 0.0;
-      b.jx[c] = jimp * nrm[0], b.jy[c] = jimp * nrm[1], b.jz[c] = jimp * nrm[2];
-      b.px[c] = 0.0, b.py[c] = 0.0, b.pz[c] = 0.0;
+      b.jn[c] = jimp;  // substep_lanes() makes the impulse lanes' J and P
       b.fstep[c] = 0.0;
     }
     const double fn_now = sub ? 0.0 : fn;

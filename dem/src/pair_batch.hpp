@@ -38,6 +38,7 @@ struct PairBatch {
   int ei[kSize], ej[kSize];
   alignas(64) double ongoing[kSize], fprev[kSize], steps_left[kSize], sub[kSize], impulse[kSize];
   alignas(64) double jx[kSize], jy[kSize], jz[kSize], px[kSize], py[kSize], pz[kSize], fstep[kSize];
+  alignas(64) double jn[kSize];  // (internal) a take-back lane's normal impulse
   // out: force on i, torques on i and j about their element centres (contact force and
   // rolling friction), the overlap, and whether the pair touches (1/0).
   alignas(64) double fx[kSize], fy[kSize], fz[kSize];

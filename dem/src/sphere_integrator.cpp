@@ -19,27 +19,25 @@ constexpr double kMax = std::numeric_limits<double>::max();  // |s| <= kMax: fin
 PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, double* __restrict L,
                                        double* __restrict x, double* __restrict omega, double* __restrict q,
                                        const double* __restrict force, const double* __restrict torque,
-                                       const double* __restrict impulse, const double* __restrict shift,
                                        double* __restrict acc,
                                        const double* __restrict inv_mass, const double* __restrict inv_inertia,
                                        const double* __restrict I, double* __restrict ex, const double* __restrict ref_x,
                                        const double* __restrict radius, ElementPos* __restrict xr,
                                        ElementKin* __restrict kin, double* __restrict d2, double* __restrict finite) {
   const double h = 0.5 * dt;
-  alignas(64) double hm[3 * kSphereChunk], im[3 * kSphereChunk], rv[3 * kSphereChunk], rw[3 * kSphereChunk],
-      dx[3 * kSphereChunk];
+  alignas(64) double hm[3 * kSphereChunk], im[3 * kSphereChunk], ii3[3 * kSphereChunk], rv[3 * kSphereChunk],
+      rw[3 * kSphereChunk], dx[3 * kSphereChunk];
   for (int i = 0; i < m; ++i) {
     hm[3 * i] = hm[3 * i + 1] = hm[3 * i + 2] = 0.5 * dt * inv_mass[i];
     im[3 * i] = im[3 * i + 1] = im[3 * i + 2] = inv_mass[i];
+    ii3[3 * i] = ii3[3 * i + 1] = ii3[3 * i + 2] = inv_inertia[i];
   }
-  const double inv_dt = 1.0 / dt;
   for (int c = 0; c < 3 * m; ++c) {
-    const double f = force[c], t = torque[c], ii = inv_inertia[c];  // isotropic: all three equal
-    const double dv = impulse[c] * im[c];
-    const double vc = v[c] + f * hm[c] + dv;  // kick by dt/2, and the sub-stepped contacts' whole step
+    const double f = force[c], t = torque[c], ii = ii3[c];
+    const double vc = v[c] + f * hm[c];  // kick by dt/2
     const double Lc = L[c] + t * h;
-    const double xc = x[c] + vc * dt + shift[c] * im[c];  // drift
-    acc[c] = f * im[c] + dv * inv_dt;
+    const double xc = x[c] + vc * dt;  // drift
+    acc[c] = f * im[c];
     v[c] = vc;
     L[c] = Lc;
     omega[c] = Lc * ii;
@@ -76,7 +74,7 @@ PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, d
       kin[i].v[d] = rv[3 * i + d];
       kin[i].w[d] = w[d];
     }
-    kin[i].roll_cap = std::sqrt(w2) * I[3 * i] / dt;  // |L| = I|ω| at the force time, over dt
+    kin[i].roll_cap = std::sqrt(w2) * I[i] / dt;  // |L| = I|ω| at the force time, over dt
   }
 }
 
@@ -86,7 +84,7 @@ PB_VECTOR_CLONES void kick_chunk(int m, double h, double* __restrict v, double* 
                                  const double* __restrict inv_inertia, const double* __restrict mass,
                                  double* __restrict energy) {
   for (int i = 0; i < m; ++i) {
-    const double hm = h * inv_mass[i], ii = inv_inertia[3 * i];
+    const double hm = h * inv_mass[i], ii = inv_inertia[i];
     double v2 = 0.0, wl = 0.0;
     for (int d = 0; d < 3; ++d) {
       const double vd = v[3 * i + d] + force[3 * i + d] * hm;
@@ -111,7 +109,7 @@ DriftResult kick_drift_spheres(const SphereRun& s, double dt) {
     const int m = std::min(kSphereChunk, s.n - c);
     const double* ref_x = s.ref_x ? s.ref_x + 3 * c : s.force + 3 * c;  // untracked: any read-only array
     kick_drift_chunk(m, dt, s.v + 3 * c, s.L + 3 * c, s.x + 3 * c, s.omega + 3 * c, s.q + 4 * c, s.force + 3 * c,
-                     s.torque + 3 * c, s.impulse + 3 * c, s.shift + 3 * c, s.acc + 3 * c, s.inv_mass + c, s.inv_inertia + 3 * c, s.inertia + 3 * c, s.ex + 3 * c, ref_x,
+                     s.torque + 3 * c, s.acc + 3 * c, s.inv_mass + c, s.inv_inertia + c, s.inertia + c, s.ex + 3 * c, ref_x,
                      s.radius + c, s.xr + c, s.kin + c, d2, finite);
     for (int i = 0; i < m; ++i) {
       if (s.ref_x) out.max_disp2 = std::max(out.max_disp2, d2[i]);
@@ -126,7 +124,7 @@ double kick_spheres(const SphereRun& s, double h, const double* mass) {
   for (int c = 0; c < s.n; c += kSphereChunk) {
     const int m = std::min(kSphereChunk, s.n - c);
     kick_chunk(m, h, s.v + 3 * c, s.L + 3 * c, s.omega + 3 * c, s.force + 3 * c, s.torque + 3 * c, s.inv_mass + c,
-               s.inv_inertia + 3 * c, mass + c, energy);
+               s.inv_inertia + c, mass + c, energy);
     for (int i = 0; i < m; ++i) sum += energy[i];
   }
   return sum;

@@ -17,9 +17,8 @@ inline constexpr int kSphereChunk = 256;
 struct SphereRun {
   int n = 0;
   double *v, *L, *x, *omega, *q;
-  const double *force, *torque, *inv_mass, *inertia, *inv_inertia;  // (inverse) inertia: 3 per body, all equal
-  const double *impulse, *shift;  ///< sub-stepped normal contacts: the step's impulse and displacement effect
-  double* acc;                    ///< per element: the body's acceleration over the step (written)
+  const double *force, *torque, *inv_mass, *inertia, *inv_inertia;  // (inverse) inertia: 1 per body
+  double* acc;  ///< per element: the body's acceleration F/m over the step (written)
   double* ex;            ///< element centres (3 per element)
   const double* ref_x;   ///< element centres at the last neighbour build (nullptr: not tracked)
   const double* radius;  ///< element radii
@@ -32,10 +31,10 @@ struct DriftResult {
   double max_disp2 = 0.0; ///< largest squared element displacement from ref_x
 };
 
-/// First half kick (v += F dt/2m + J/m, L += τ dt/2, ω = L/I), drift (x += v dt + S/m, q̇ =
-/// ½(0, ω)q to first order, renormalised), element centres, and the element records at the
-/// force time (v and ω predicted with the previous F and τ, |L|/dt; the acceleration
-/// F/m + J/(m dt)). J, S: the sub-stepped normal contacts' impulse and displacement effect.
+/// First half kick (v += F dt/2m, L += τ dt/2, ω = L/I), drift (x += v dt, q̇ = ½(0, ω)q to
+/// first order, renormalised), element centres, and the element records at the force time
+/// (v and ω predicted with the previous F and τ, |L|/dt; the acceleration F/m). The engine
+/// adds the sub-stepped contacts' impulses (few bodies) around it.
 DriftResult kick_drift_spheres(const SphereRun& run, double dt);
 
 /// Final half kick by h; returns the run's kinetic energy ½mv² + ½ω·L.

@@ -426,7 +426,7 @@ TEST(ContactLaw, BatchKernelSubstepsImpactsOnly) {
     b.ei[c] = 2 * c, b.ej[c] = 2 * c + 1, b.ongoing[c] = 0, b.fprev[c] = 0, b.steps_left[c] = 0;
     b.set_jkr(c, false);
   }
-  b.dvz[1] = -1e-9;                          // creeping: its Hertz time spans far more than 100 steps
+  b.dvz[1] = -1e-9;                          // creeping: its Hertz time spans far more than 60 steps
   b.hasi[2] = 1;                             // a clump element
   b.ongoing[3] = 1, b.steps_left[3] = 0;     // sub-stepped until the last pass
   b.ongoing[4] = 1, b.steps_left[4] = 3;     // still sub-stepped, not new
@@ -448,7 +448,7 @@ TEST(ContactLaw, BatchKernelSubstepsImpactsOnly) {
     EXPECT_EQ(b.sub[c], 0.0) << c;
     EXPECT_EQ(b.steps_left[c], -1.0) << c;
     EXPECT_GT(b.fz[c], 0.0) << c;
-    EXPECT_EQ(b.jz[c], 0.0) << c;
+    EXPECT_EQ(b.impulse[c], 0.0) << c;  // no impulse (J and P are read where this is 1)
   }
   // Lane 3: per step from now, taking back F dt/2.
   EXPECT_EQ(b.sub[3], 0.0);

@@ -70,6 +70,14 @@ struct PairRef {
   int i, k;
 };
 
+/// A sub-stepped normal contact's step on element k: its impulse J [N s] and displacement
+/// effect P [kg m] (few contacts are sub-stepped at a time, so these are listed, not summed
+/// into per-element arrays every step).
+struct ImpulseEntry {
+  int element;
+  Eigen::Vector3d J, P;
+};
+
 /// Below this many elements/bodies a loop runs on one thread (fork/join costs more).
 constexpr std::size_t kParallelMin = 512;
 
@@ -137,6 +145,12 @@ struct Simulation::Impl {
   std::vector<Eigen::Vector3d> elem_acc;
   std::vector<double> inv_mass;              // per body
   std::vector<Eigen::Vector3d> inv_inertia;  // per body, principal
+  std::vector<double> sphere_inertia, sphere_inv_inertia;  // per body, I and 1/I (plain spheres: all axes alike)
+  /// Bodies whose b.impulse or b.shift is not zero (the last force pass's sub-stepped
+  /// contacts), each once (has_impulse: 1 for them); rebuilt by refresh_body_constants
+  /// after bodies change.
+  std::vector<int> impulse_bodies;
+  std::vector<char> has_impulse;  // per body
   bool derived_stale = true;                 // bodies added/removed/loaded since the last refresh
   double max_disp2 = 0.0;                    // largest squared element displacement since the build
 
@@ -186,7 +200,16 @@ struct Simulation::Impl {
 
   // ---- thread shares and per-thread buffers ------------------------------------------
   std::vector<std::vector<Eigen::Vector3d>> tf, tt;  // per-thread force/torque buffers
-  std::vector<std::vector<Eigen::Vector3d>> tj, tp;  // and the sub-stepped normal impulses and displacements
+  /// Each share's sub-stepped contacts, in its pair order; a cache line each (a thread's
+  /// push_back writes its vector's header, which must not share a line with another's).
+  struct alignas(64) ImpulseList {
+    std::vector<ImpulseEntry> v;
+  };
+  std::vector<ImpulseList> t_impulses;
+  struct alignas(64) BodyList {
+    std::vector<int> v;
+  };
+  std::vector<BodyList> t_impulse_bodies;  // each share's part of the next impulse_bodies
   std::vector<std::vector<PairRef>> pair_refs;       // per-thread pairs in contact this step
   std::vector<std::unique_ptr<PairBatch>> batches;   // per-thread SoA batch for the pair kernel
   std::vector<std::unique_ptr<PairBatch>> wall_batches;  // and for the wall kernel
@@ -268,14 +291,14 @@ struct Simulation::Impl {
   struct Sink {
     Eigen::Vector3d* F;
     Eigen::Vector3d* T;
-    Eigen::Vector3d* J;  // sub-stepped normal impulses [N s]
-    Eigen::Vector3d* P;  // and their displacement effect [kg m]
+    std::vector<ImpulseEntry>* impulses;  // sub-stepped normal contacts' impulses and displacement effects
     std::size_t contacts = 0;
     double limit = 0.0;  // max_overlap
     double worst = 0.0;  // largest overlap/radius seen beyond the limit
     void overlap(double delta, double r) {
       if (delta > limit * r) worst = std::max(worst, delta / r);
     }
+    void impulse(int k, const Eigen::Vector3d& J, const Eigen::Vector3d& P) { impulses->push_back({k, J, P}); }
   };
   void collect_pairs(int begin, int end, std::vector<PairRef>& out) const;
   void pair_contacts(const std::vector<PairRef>& pairs, Sink& sink, PairBatch& pb, const PairLaw* uniform);
@@ -312,6 +335,10 @@ struct Simulation::Impl {
   std::array<int, 2> body_share(int tid, int nth) const;
   std::array<int, 2> drift_share(int tid, int nth) const;
   void compute_forces(bool predicted = false, double kick = 0.0);
+  /// Share tid's bodies [blo, bhi): the previous pass's impulses cleared, then the
+  /// sub-stepped contacts of shares 0…tid (the only ones that write to them) added in share
+  /// order into b.impulse and b.shift; the bodies into t_impulse_bodies[tid].
+  void gather_impulses(int tid, int blo, int bhi);
 
   // ---- factories (factories.cpp) -----------------------------------------------------
   void run_factories();

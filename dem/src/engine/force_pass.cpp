@@ -35,6 +35,21 @@ void Simulation::Impl::update_wall_motion() {
   }
 }
 
+void Simulation::Impl::gather_impulses(int tid, int blo, int bhi) {
+  std::vector<int>& mine = t_impulse_bodies[tid].v;
+  mine.clear();
+  for (int ib : impulse_bodies)
+    if (blo <= ib && ib < bhi) b.impulse[ib].setZero(), b.shift[ib].setZero(), has_impulse[ib] = 0;
+  for (int th = 0; th <= tid; ++th)
+    for (const ImpulseEntry& en : t_impulses[th].v) {
+      const int ib = e.body[en.element];  // a plain sphere: its one element
+      if (ib < blo || ib >= bhi) continue;
+      b.impulse[ib] += en.J;
+      b.shift[ib] += en.P;
+      if (!has_impulse[ib]) has_impulse[ib] = 1, mine.push_back(ib);
+    }
+}
+
 /// `predicted`: the element records are already current (kick_and_drift made them).
 /// `kick` > 0: also the final half kick by `kick` of every body, in the same pass as its
 /// force sum (the forces are still in cache), with the kinetic energy into kinetic_now.
@@ -49,8 +64,8 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
   const int team = parallel ? team_size(threads) : 1;
   tf.resize(threads);
   tt.resize(threads);
-  tj.resize(threads);
-  tp.resize(threads);
+  t_impulses.resize(threads);
+  t_impulse_bodies.resize(threads);
   pair_refs.resize(threads);
   share_kinetic.assign(threads, 0.0);
   while (static_cast<int>(batches.size()) < threads) batches.push_back(std::make_unique<PairBatch>());
@@ -69,12 +84,13 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
   for (int tid = omp_get_thread_num(); tid < threads; tid += omp_get_num_threads()) {  // share tid, in order
     double kinetic = 0.0;
     const int begin = part.first[tid], end = part.first[tid + 1];
-    for (auto* buf : {&tf, &tt, &tj, &tp}) {
+    for (auto* buf : {&tf, &tt}) {
       auto& mine = (*buf)[tid];
       mine.resize(ne);
       std::fill(mine.begin() + begin, mine.begin() + part.written_end[tid], Eigen::Vector3d::Zero());
     }
-    Sink sink{tf[tid].data(), tt[tid].data(), tj[tid].data(), tp[tid].data()};
+    t_impulses[tid].v.clear();
+    Sink sink{tf[tid].data(), tt[tid].data(), &t_impulses[tid].v};
     sink.limit = sc.max_overlap;
     std::vector<MeshTouch> touches;
     std::vector<MeshContactMemory> memory;
@@ -97,8 +113,6 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
         for (int ib = c0, k = body_first[c0]; ib < c1; ++ib, ++k) {
           b.force[ib] = b.mass[ib] * sc.gravity + thread_sum(tf, k);
           b.torque[ib] = thread_sum(tt, k);
-          b.impulse[ib] = thread_sum(tj, k);
-          b.shift[ib] = thread_sum(tp, k);
         }
         if (kick > 0.0) kinetic += kick_spheres(sphere_run(c0, c1, false), kick, &b.mass[c0]);
       }
@@ -129,9 +143,13 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
     for_each_body(bmid, bhi, sum_spheres, sum_general);
     for (int th = 0; th < tid; ++th) wait_for_mark(contacts_done[th].pass, pass);
     for_each_body(blo, bmid, sum_spheres, sum_general);
+    gather_impulses(tid, blo, bhi);
     share_kinetic[tid] = kinetic;
   }
   contacts = n_contacts;
+  impulse_bodies.clear();
+  for (int th = 0; th < threads; ++th)
+    impulse_bodies.insert(impulse_bodies.end(), t_impulse_bodies[th].v.begin(), t_impulse_bodies[th].v.end());
   if (kick > 0.0) {
     kinetic_now = 0.0;
     for (double k : share_kinetic) kinetic_now += k;  // in share order, whatever the team

@@ -18,6 +18,10 @@ namespace pb::dem {
 void Simulation::Impl::refresh_body_constants() {
   inv_mass.resize(b.size());
   inv_inertia.resize(b.size());
+  sphere_inertia.resize(b.size());
+  sphere_inv_inertia.resize(b.size());
+  impulse_bodies.clear();
+  has_impulse.assign(b.size(), 0);
   sphere_runs.clear();
   general_bodies.clear();
   single_material = b.size() ? b.material[0] : -1;
@@ -26,6 +30,8 @@ void Simulation::Impl::refresh_body_constants() {
   for (int i = 0; i < static_cast<int>(b.size()); ++i) {
     inv_mass[i] = 1.0 / b.mass[i];
     inv_inertia[i] = b.inertia[i].cwiseInverse();
+    sphere_inertia[i] = b.inertia[i].x(), sphere_inv_inertia[i] = inv_inertia[i].x();
+    if (!b.impulse[i].isZero(0.0) || !b.shift[i].isZero(0.0)) impulse_bodies.push_back(i), has_impulse[i] = 1;
     if (!shape_is_sphere[b.shape[i]]) general_bodies.push_back(i);
     else if (!sphere_runs.empty() && sphere_runs.back()[1] == i) ++sphere_runs.back()[1];
     else sphere_runs.push_back({i, i + 1});
@@ -87,6 +93,9 @@ void Simulation::Impl::kick_and_drift() {
   const bool track = nl.ref_x.size() == e.size();
   const bool parallel = e.size() > kParallelMin;  // as in compute_forces: the same shares
   const int threads = parallel ? omp_get_max_threads() : 1, team = parallel ? team_size(threads) : 1;
+  // The sub-stepped contacts' whole step first (v += J/m, x += S/m: the drift then moves
+  // them on from there), then the kick and drift of everything.
+  for (int i : impulse_bodies) b.v[i] += b.impulse[i] * inv_mass[i], b.x[i] += b.shift[i] * inv_mass[i];
 #pragma omp parallel num_threads(team) reduction(max : bad, disp2) if (parallel)
   for (int tid = omp_get_thread_num(); tid < threads; tid += omp_get_num_threads()) {
     // Runs of plain spheres: the vectorised integrator; clumps (and any other body): the
@@ -120,6 +129,8 @@ void Simulation::Impl::kick_and_drift() {
         });
   }
   max_disp2 = track ? disp2 : HUGE_VAL;
+  // Their acceleration over the step counts the impulse (as refresh_records computes it).
+  for (int i : impulse_bodies) elem_acc[body_first[i]] += (b.impulse[i] * inv_mass[i]) * (1.0 / dt);
   if (bad >= 0)
     throw Error(fmt::format("dem: blow-up at t = {:.6g} s: body {} has a non-finite position or velocity; "
                             "the time step {:.3g} s is probably too large for the stiffness",
@@ -134,8 +145,8 @@ SphereRun Simulation::Impl::sphere_run(int lo, int hi, bool track) {
   r.v = b.v[lo].data(), r.L = b.L[lo].data(), r.x = b.x[lo].data(), r.omega = b.omega[lo].data();
   r.q = b.q[lo].coeffs().data();
   r.force = b.force[lo].data(), r.torque = b.torque[lo].data();
-  r.impulse = b.impulse[lo].data(), r.shift = b.shift[lo].data(), r.acc = elem_acc[k].data();
-  r.inv_mass = &inv_mass[lo], r.inertia = b.inertia[lo].data(), r.inv_inertia = inv_inertia[lo].data();
+  r.acc = elem_acc[k].data();
+  r.inv_mass = &inv_mass[lo], r.inertia = &sphere_inertia[lo], r.inv_inertia = &sphere_inv_inertia[lo];
   r.ex = e.x[k].data(), r.ref_x = track ? nl.ref_x[k].data() : nullptr, r.radius = &e.r[k];
   r.xr = &xr[k], r.kin = &kin[k];
   return r;

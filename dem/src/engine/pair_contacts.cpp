@@ -46,6 +46,10 @@ void Simulation::Impl::pair_contacts(const std::vector<PairRef>& pairs, Sink& si
   else if (pb.uniform_law != uniform) pb.fill_law(*uniform);
   pb.acc = elem_acc.data();
   const bool arms = !general_bodies.empty();  // some elements belong to clumps
+  // Locals, not members: the byte stores to `active` may alias anything, so members would
+  // be reloaded after each.
+  const bool substep = sc.substep_normal;
+  std::size_t touching_pairs = 0;
   const std::size_t np = pairs.size();
   for (std::size_t start = 0; start < np;) {
     int n = 0;
@@ -86,7 +90,7 @@ void Simulation::Impl::pair_contacts(const std::vector<PairRef>& pairs, Sink& si
       const Eigen::Vector3d& xi = hist[k].xi;
       pb.xix[n] = xi.x(), pb.xiy[n] = xi.y(), pb.xiz[n] = xi.z();
       pb.capi[n] = ki.roll_cap, pb.capj[n] = kj.roll_cap;
-      if (sc.substep_normal) {
+      if (substep) {
         pb.ei[n] = i, pb.ej[n] = j;
         pb.ongoing[n] = active[k], pb.fprev[n] = hist[k].fn_step, pb.steps_left[n] = hist[k].sub_steps_left;
       }
@@ -101,7 +105,7 @@ void Simulation::Impl::pair_contacts(const std::vector<PairRef>& pairs, Sink& si
       }
       ++n;
     }
-    if (hertz_mindlin_batch(pb, n, dt, sink.limit, arms, cohesive, sc.substep_normal) > 0)
+    if (hertz_mindlin_batch(pb, n, dt, sink.limit, arms, cohesive, substep) > 0)
       for (int c = 0; c < n; ++c)
         if (pb.touching[c] != 0.0) sink.overlap(pb.delta[c], std::min(pb.ri[c], pb.rj[c]));
     for (int c = 0; c < n; ++c) {
@@ -111,22 +115,22 @@ void Simulation::Impl::pair_contacts(const std::vector<PairRef>& pairs, Sink& si
       hist[k].xi = {pb.xix[c], pb.xiy[c], pb.xiz[c]};
       active[k] = touching;
       if (!touching) continue;
-      ++sink.contacts;
+      ++touching_pairs;
       F[i] += Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
       F[j] -= Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
       T[i] += Eigen::Vector3d(pb.tix[c], pb.tiy[c], pb.tiz[c]);
       T[j] += Eigen::Vector3d(pb.tjx[c], pb.tjy[c], pb.tjz[c]);
-      if (sc.substep_normal) {
+      if (substep) {
         hist[k].fn_step = static_cast<float>(pb.fstep[c]);
         hist[k].sub_steps_left = static_cast<std::int32_t>(pb.steps_left[c]);
         if (pb.impulse[c] == 0.0) continue;
-        sink.J[i] += Eigen::Vector3d(pb.jx[c], pb.jy[c], pb.jz[c]);
-        sink.J[j] -= Eigen::Vector3d(pb.jx[c], pb.jy[c], pb.jz[c]);
-        sink.P[i] += Eigen::Vector3d(pb.px[c], pb.py[c], pb.pz[c]);
-        sink.P[j] -= Eigen::Vector3d(pb.px[c], pb.py[c], pb.pz[c]);
+        const Eigen::Vector3d J(pb.jx[c], pb.jy[c], pb.jz[c]), P(pb.px[c], pb.py[c], pb.pz[c]);
+        sink.impulse(i, J, P);
+        sink.impulse(j, -J, -P);
       }
     }
   }
+  sink.contacts += touching_pairs;
 }
 
 }  // namespace pb::dem

@@ -106,10 +106,8 @@ void Simulation::Impl::flush_wall_lanes(WallLanes& w, Sink& sink, Done&& done) c
     ++sink.contacts;
     sink.F[i] += Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
     sink.T[i] += Eigen::Vector3d(pb.tix[c], pb.tiy[c], pb.tiz[c]);
-    if (sc.substep_normal && pb.impulse[c] != 0.0) {
-      sink.J[i] += Eigen::Vector3d(pb.jx[c], pb.jy[c], pb.jz[c]);
-      sink.P[i] += Eigen::Vector3d(pb.px[c], pb.py[c], pb.pz[c]);
-    }
+    if (sc.substep_normal && pb.impulse[c] != 0.0)
+      sink.impulse(i, Eigen::Vector3d(pb.jx[c], pb.jy[c], pb.jz[c]), Eigen::Vector3d(pb.px[c], pb.py[c], pb.pz[c]));
   }
   w.n = 0;
   w.cohesive = false;
