@@ -40,10 +40,12 @@ void Simulation::Impl::gather_impulses(int tid, int blo, int bhi) {
   mine.clear();
   for (int ib : impulse_bodies)
     if (blo <= ib && ib < bhi) b.impulse[ib].setZero(), b.shift[ib].setZero(), has_impulse[ib] = 0;
+  const int elo = blo < static_cast<int>(b.size()) ? body_first[blo] : static_cast<int>(e.size());
+  const int ehi = bhi < static_cast<int>(b.size()) ? body_first[bhi] : static_cast<int>(e.size());
   for (int th = 0; th <= tid; ++th)
     for (const ImpulseEntry& en : t_impulses[th].v) {
+      if (en.element < elo || en.element >= ehi) continue;  // the bodies' elements are [elo, ehi)
       const int ib = e.body[en.element];  // a plain sphere: its one element
-      if (ib < blo || ib >= bhi) continue;
       b.impulse[ib] += en.J;
       b.shift[ib] += en.P;
       if (!has_impulse[ib]) has_impulse[ib] = 1, mine.push_back(ib);

@@ -93,15 +93,16 @@ void Simulation::Impl::kick_and_drift() {
   const bool track = nl.ref_x.size() == e.size();
   const bool parallel = e.size() > kParallelMin;  // as in compute_forces: the same shares
   const int threads = parallel ? omp_get_max_threads() : 1, team = parallel ? team_size(threads) : 1;
-  // The sub-stepped contacts' whole step first (v += J/m, x += S/m: the drift then moves
-  // them on from there), then the kick and drift of everything.
-  for (int i : impulse_bodies) b.v[i] += b.impulse[i] * inv_mass[i], b.x[i] += b.shift[i] * inv_mass[i];
 #pragma omp parallel num_threads(team) reduction(max : bad, disp2) if (parallel)
   for (int tid = omp_get_thread_num(); tid < threads; tid += omp_get_num_threads()) {
     // Runs of plain spheres: the vectorised integrator; clumps (and any other body): the
     // midpoint rule for the orientation, Euler's equations through ω = R I⁻¹ Rᵀ L. Which
     // thread drifts a body does not change its result.
     const auto [blo, bhi] = drift_share(tid, threads);
+    // The sub-stepped contacts' whole step first (v += J/m, x += S/m: the drift then moves
+    // them on from there).
+    for (int i : impulse_bodies)
+      if (blo <= i && i < bhi) b.v[i] += b.impulse[i] * inv_mass[i], b.x[i] += b.shift[i] * inv_mass[i];
     for_each_body(
         blo, bhi,
         [&](int lo, int hi) {
@@ -127,10 +128,11 @@ void Simulation::Impl::kick_and_drift() {
             for (int k = first, last = body_end(i); k < last; ++k) disp2 = std::max(disp2, (e.x[k] - nl.ref_x[k]).squaredNorm());
           refresh_records(i, &R);
         });
+    // Their acceleration over the step counts the impulse (as refresh_records computes it).
+    for (int i : impulse_bodies)
+      if (blo <= i && i < bhi) elem_acc[body_first[i]] += (b.impulse[i] * inv_mass[i]) * (1.0 / dt);
   }
   max_disp2 = track ? disp2 : HUGE_VAL;
-  // Their acceleration over the step counts the impulse (as refresh_records computes it).
-  for (int i : impulse_bodies) elem_acc[body_first[i]] += (b.impulse[i] * inv_mass[i]) * (1.0 / dt);
   if (bad >= 0)
     throw Error(fmt::format("dem: blow-up at t = {:.6g} s: body {} has a non-finite position or velocity; "
                             "the time step {:.3g} s is probably too large for the stiffness",

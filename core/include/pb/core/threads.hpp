@@ -23,6 +23,6 @@ void use_short_openmp_spins(char** argv);
 void use_available_cores();
 
 /// Iterations a waiting OpenMP thread spins before it sleeps (libgomp's default is 300,000).
-inline constexpr int kShortSpin = 200;
+inline constexpr int kShortSpin = 2000;
 
 }  // namespace pb
