@@ -47,13 +47,10 @@ PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, d
     rv[c] = vc + f * hm[c];        // velocity and spin predicted at the force time
     rw[c] = (Lc + h * t) * ii;
   }
-  for (int i = 0; i < m; ++i) {
-    const double* xi = x + 3 * i;
-    const double* vi = v + 3 * i;
-    const double* wi = omega + 3 * i;
-    finite[i] = (std::abs(xi[0] + xi[1] + xi[2]) <= kMax) & (std::abs(vi[0] + vi[1] + vi[2]) <= kMax);
-    // q̇ = ½ (0, ω) q, first order, renormalised.
-    const double a0 = h * wi[0], a1 = h * wi[1], a2 = h * wi[2];
+  // Per body, in separate simple loops (one long loop body spills and shuffles more than
+  // these do together).
+  for (int i = 0; i < m; ++i) {  // q̇ = ½ (0, ω) q, first order, renormalised
+    const double a0 = h * omega[3 * i], a1 = h * omega[3 * i + 1], a2 = h * omega[3 * i + 2];
     const double qx = q[4 * i], qy = q[4 * i + 1], qz = q[4 * i + 2], qw = q[4 * i + 3];
     const double nx = qx + (a0 * qw + a1 * qz - a2 * qy), ny = qy + (a1 * qw + a2 * qx - a0 * qz);
     const double nz = qz + (a2 * qw + a0 * qy - a1 * qx), nw = qw - (a0 * qx + a1 * qy + a2 * qz);
@@ -62,12 +59,20 @@ PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, d
     q[4 * i + 1] = ny * qs;
     q[4 * i + 2] = nz * qs;
     q[4 * i + 3] = nw * qs;
+  }
+  for (int i = 0; i < m; ++i) {
+    const double* xi = x + 3 * i;
+    const double* vi = v + 3 * i;
+    finite[i] = (std::abs(xi[0] + xi[1] + xi[2]) <= kMax) & (std::abs(vi[0] + vi[1] + vi[2]) <= kMax);
     d2[i] = dx[3 * i] * dx[3 * i] + dx[3 * i + 1] * dx[3 * i + 1] + dx[3 * i + 2] * dx[3 * i + 2];
-    // The element record at the force time.
-    xr[i].x = xi[0];
-    xr[i].y = xi[1];
-    xr[i].z = xi[2];
+  }
+  for (int i = 0; i < m; ++i) {  // the element record at the force time
+    xr[i].x = x[3 * i];
+    xr[i].y = x[3 * i + 1];
+    xr[i].z = x[3 * i + 2];
     xr[i].r = radius[i];
+  }
+  for (int i = 0; i < m; ++i) {
     const double* w = rw + 3 * i;
     const double w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
     for (int d = 0; d < 3; ++d) {
