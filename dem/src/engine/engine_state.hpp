@@ -383,6 +383,17 @@ struct Simulation::Impl {
       mark.wait(seen, std::memory_order_acquire);
   }
 
+  /// The one thread that wrote elements [k0, k1) if no other wrote any of them, else −1.
+  int sole_writer(int k0, int k1) const {
+    int only = -1;
+    for (int th = 0; th < part.threads && part.first[th] < k1; ++th) {
+      if (part.written_end[th] <= k0) continue;  // wrote none of them
+      if (only >= 0 || part.first[th] > k0 || part.written_end[th] < k1) return -1;
+      only = th;
+    }
+    return only;
+  }
+
   /// Σ over the threads that wrote element k of buf[thread][k], in thread order.
   Eigen::Vector3d thread_sum(const std::vector<std::vector<Eigen::Vector3d>>& buf, int k) const {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();

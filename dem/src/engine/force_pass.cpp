@@ -112,9 +112,20 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
     auto sum_spheres = [&](int lo, int hi) {
       for (int c0 = lo; c0 < hi; c0 += kSphereChunk) {
         const int c1 = std::min(hi, c0 + kSphereChunk);
-        for (int ib = c0, k = body_first[c0]; ib < c1; ++ib, ++k) {
-          b.force[ib] = b.mass[ib] * sc.gravity + thread_sum(tf, k);
-          b.torque[ib] = thread_sum(tt, k);
+        const int k0 = body_first[c0], k1 = k0 + (c1 - c0);
+        const int only = sole_writer(k0, k1);
+        if (only >= 0) {  // most blocks: one thread wrote them all, none of the others any
+          const Eigen::Vector3d* __restrict f = tf[only].data();
+          const Eigen::Vector3d* __restrict tq = tt[only].data();
+          for (int ib = c0, k = k0; ib < c1; ++ib, ++k) {
+            b.force[ib] = b.mass[ib] * sc.gravity + f[k];  // = thread_sum's 0 + f[k]
+            b.torque[ib] = tq[k];
+          }
+        } else {
+          for (int ib = c0, k = k0; ib < c1; ++ib, ++k) {
+            b.force[ib] = b.mass[ib] * sc.gravity + thread_sum(tf, k);
+            b.torque[ib] = thread_sum(tt, k);
+          }
         }
         if (kick > 0.0) kinetic += kick_spheres(sphere_run(c0, c1, false), kick, &b.mass[c0]);
       }
