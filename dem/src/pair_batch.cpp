@@ -77,7 +77,7 @@ template <bool kWall>
   // long dependent chain, so one vector of them costs about what one lane alone does).
   constexpr int kPad = 8;
   alignas(64) double E[kN + kPad], beta[kN + kPad], R[kN + kPad], mass[kN + kPad], d0[kN + kPad], rate[kN + kPad],
-      g[kN + kPad], fresh[kN + kPad], nx[kN], ny[kN], nz[kN];
+      g[kN + kPad], fresh[kN], nx[kN], ny[kN], nz[kN];
   alignas(64) double J[kN + kPad], P[kN + kPad];
   for (int k = 0; k < m; ++k) {
     const int c = lane[k];

@@ -30,10 +30,10 @@ struct PairBatch {
   // the last step (all forces; read for the sub-stepped lanes only) and the lanes' elements
   // (ej: not read for a wall), whether the lane touched at the last force pass (1/0), its own
   // mean normal force then and its sub-stepped passes left (ContactHistory::fn_step,
-  // sub_steps_left; in/out); out: sub-stepped (1/0), carries an impulse (1/0), the step's
-  // normal impulse on i (j: minus it), its displacement effect (kg m; substep_normal()'s
-  // m*(P − J dt) along n) and the new mean normal force. A sub-stepped lane's normal force
-  // is in these, not in f.
+  // sub_steps_left; in/out); out: sub-stepped (1/0), carries an impulse (1/0), and where it
+  // carries one (else not written) the step's normal impulse on i (j: minus it) and its
+  // displacement effect (kg m; substep_normal()'s m*(P − J dt) along n); the new mean normal
+  // force. A sub-stepped lane's normal force is in these, not in f.
   const Eigen::Vector3d* acc = nullptr;
   int ei[kSize], ej[kSize];
   alignas(64) double ongoing[kSize], fprev[kSize], steps_left[kSize], sub[kSize], impulse[kSize];

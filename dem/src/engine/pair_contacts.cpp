@@ -46,10 +46,6 @@ void Simulation::Impl::pair_contacts(const std::vector<PairRef>& pairs, Sink& si
   else if (pb.uniform_law != uniform) pb.fill_law(*uniform);
   pb.acc = elem_acc.data();
   const bool arms = !general_bodies.empty();  // some elements belong to clumps
-  // Locals, not members: the byte stores to `active` may alias anything, so members would
-  // be reloaded after each.
-  const bool substep = sc.substep_normal;
-  std::size_t touching_pairs = 0;
   const std::size_t np = pairs.size();
   for (std::size_t start = 0; start < np;) {
     int n = 0;
@@ -90,7 +86,7 @@ void Simulation::Impl::pair_contacts(const std::vector<PairRef>& pairs, Sink& si
       const Eigen::Vector3d& xi = hist[k].xi;
       pb.xix[n] = xi.x(), pb.xiy[n] = xi.y(), pb.xiz[n] = xi.z();
       pb.capi[n] = ki.roll_cap, pb.capj[n] = kj.roll_cap;
-      if (substep) {
+      if (sc.substep_normal) {
         pb.ei[n] = i, pb.ej[n] = j;
         pb.ongoing[n] = active[k], pb.fprev[n] = hist[k].fn_step, pb.steps_left[n] = hist[k].sub_steps_left;
       }
@@ -105,7 +101,7 @@ void Simulation::Impl::pair_contacts(const std::vector<PairRef>& pairs, Sink& si
       }
       ++n;
     }
-    if (hertz_mindlin_batch(pb, n, dt, sink.limit, arms, cohesive, substep) > 0)
+    if (hertz_mindlin_batch(pb, n, dt, sink.limit, arms, cohesive, sc.substep_normal) > 0)
       for (int c = 0; c < n; ++c)
         if (pb.touching[c] != 0.0) sink.overlap(pb.delta[c], std::min(pb.ri[c], pb.rj[c]));
     for (int c = 0; c < n; ++c) {
@@ -115,12 +111,12 @@ void Simulation::Impl::pair_contacts(const std::vector<PairRef>& pairs, Sink& si
       hist[k].xi = {pb.xix[c], pb.xiy[c], pb.xiz[c]};
       active[k] = touching;
       if (!touching) continue;
-      ++touching_pairs;
+      ++sink.contacts;
       F[i] += Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
       F[j] -= Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
       T[i] += Eigen::Vector3d(pb.tix[c], pb.tiy[c], pb.tiz[c]);
       T[j] += Eigen::Vector3d(pb.tjx[c], pb.tjy[c], pb.tjz[c]);
-      if (substep) {
+      if (sc.substep_normal) {
         hist[k].fn_step = static_cast<float>(pb.fstep[c]);
         hist[k].sub_steps_left = static_cast<std::int32_t>(pb.steps_left[c]);
         if (pb.impulse[c] == 0.0) continue;
@@ -130,7 +126,6 @@ void Simulation::Impl::pair_contacts(const std::vector<PairRef>& pairs, Sink& si
       }
     }
   }
-  sink.contacts += touching_pairs;
 }
 
 }  // namespace pb::dem
