@@ -133,6 +133,7 @@ inline bool contact_apart(double delta, const PairLaw& law) { return law.gamma >
 struct ContactHistory {
   Eigen::Vector3d xi = Eigen::Vector3d::Zero();  ///< tangential spring displacement [m]
   bool bonded = false;                           ///< JKR contact formed and not yet broken
+  std::uint8_t padding[3] = {0, 0, 0};           ///< named, so that a checkpoint's bytes are all state
   float jkr_root = 0.0f;                         ///< JKR: √a of the last step, the next solve's start
   float fn_step = 0.0f;           ///< sub-stepped normal motion: its mean normal force over the last step [N]
   std::int32_t sub_steps_left = 0;  ///< passes it is still sub-stepped (−1: no longer)
