@@ -186,15 +186,16 @@ int bench_whole_pour(const PourArgs& a) {
       if (base == 0.0) base = wall;
       if (gamma == 0.0) hertz_wall = wall;
       const double fewer = static_cast<double>(sim.stats().steps_on_fewer_threads) / sim.stats().steps;
-      fmt::print("{:>8} {:>10} {:>12.2f} {:>14.3g} {:>9.2f}x   ({:.0f} % of the steps on fewer threads)\n", th,
-                 sim.bodies().size(), wall, element_steps / wall, base / wall, 100 * fewer);
+      fmt::print("{:>8} {:>10} {:>12.2f} {:>14.3g} {:>9.2f}x   ({:.0f} % of the steps on fewer threads, {} neighbour "
+                 "builds)\n", th, sim.bodies().size(), wall, element_steps / wall, base / wall, 100 * fewer,
+                 sim.stats().neighbour_builds);
       if (gamma > 0.0)
         fmt::print("{:>8} JKR, surface energy {:.3g} J/m2: {:.2f}x the non-cohesive pour's wall time above ({} contacts "
                    "at the end)\n", "", gamma, wall / hertz_wall, sim.contact_count());
       rows.push_back({{"threads", th}, {"bodies", sim.bodies().size()}, {"steps", a.steps}, {"wall_seconds", wall},
                       {"sphere_steps_per_s", element_steps / wall}, {"busy_processes", a.busy},
                       {"speed_up_over_first_row", base / wall}, {"fraction_of_steps_on_fewer_threads", fewer},
-                      {"surface_energy", gamma}, {"wall_over_non_cohesive", wall / hertz_wall}});
+                      {"neighbour_builds", sim.stats().neighbour_builds}, {"surface_energy", gamma}, {"wall_over_non_cohesive", wall / hertz_wall}});
     }
   }
   if (!a.json.empty()) write_file_atomic(a.json, nlohmann::json{{"units", {{"wall_seconds", "s"}, {"sphere_steps_per_s", "1/s"}}}, {"rows", rows}}.dump(2) + "\n");
