@@ -85,8 +85,8 @@ template <bool kWall>
     const double* nrm = lg.n;
     R[k] = lg.R_eff, mass[k] = lg.m_eff;
     const Eigen::Vector3d n_vec(nrm[0], nrm[1], nrm[2]);
-    double ga = b.acc[b.ei[c]].dot(n_vec);
-    if constexpr (!kWall) ga -= b.acc[b.ej[c]].dot(n_vec);
+    double ga = b.acc.of(b.ei[c]).dot(n_vec);
+    if constexpr (!kWall) ga -= b.acc.of(b.ej[c]).dot(n_vec);
     fresh[k] = b.ongoing[c] == 0.0 ? 1.0 : 0.0;
     E[k] = b.E_star[c], beta[k] = b.beta[c], d0[k] = lg.delta;
     rate[k] = -(b.dvx[c] * nrm[0] + b.dvy[c] * nrm[1] + b.dvz[c] * nrm[2]);

@@ -7,6 +7,20 @@
 
 namespace pb::dem {
 
+/// Element k's body acceleration over the last step, all forces: F/m + (J/m)/dt, from the
+/// bodies' force and impulse sums (which a force pass rewrites only after the contacts that
+/// read them).
+struct BodyAccelerations {
+  const int* body = nullptr;  ///< per element
+  const Eigen::Vector3d *force = nullptr, *impulse = nullptr;
+  const double* inv_mass = nullptr;
+  double inv_dt = 0.0;
+  Eigen::Vector3d of(int k) const {
+    const int i = body[k];
+    return force[i] * inv_mass[i] + (impulse[i] * inv_mass[i]) * inv_dt;
+  }
+};
+
 struct PairBatch {
   static constexpr int kSize = 64;
   // in: x_i − x_j, radii, body masses, v_i − v_j (element centres), ω_i, ω_j;
@@ -26,7 +40,7 @@ struct PairBatch {
   // in, cohesive batches: jkr = 1 marks a JKR lane (γ > 0), with its bond (1/0) and where
   // its Newton steps start (jkr_start()); out: its new root √a (jkr_steps()).
   alignas(64) double jkr[kSize], jkr_bonded[kSize], jkr_root[kSize], gamma[kSize];
-  // in, sub-stepped normal motion (substep = true): every element's body acceleration over
+  // in, sub-stepped normal motion (substep = true): the elements' body accelerations over
   // the last step (all forces; read for the sub-stepped lanes only) and the lanes' elements
   // (ej: not read for a wall), whether the lane touched at the last force pass (1/0), its own
   // mean normal force then and its sub-stepped passes left (ContactHistory::fn_step,
@@ -34,7 +48,7 @@ struct PairBatch {
   // carries one (else not written) the step's normal impulse on i (j: minus it) and its
   // displacement effect (kg m; substep_normal()'s m*(P − J dt) along n); the new mean normal
   // force. A sub-stepped lane's normal force is in these, not in f.
-  const Eigen::Vector3d* acc = nullptr;
+  BodyAccelerations acc;
   int ei[kSize], ej[kSize];
   alignas(64) double ongoing[kSize], fprev[kSize], steps_left[kSize], sub[kSize], impulse[kSize];
   alignas(64) double jx[kSize], jy[kSize], jz[kSize], px[kSize], py[kSize], pz[kSize], fstep[kSize];

@@ -17,19 +17,17 @@ constexpr double kMax = std::numeric_limits<double>::max();  // |s| <= kMax: fin
 /// passes: the per-component updates as flat loops over 3m doubles (the compiler vectorises
 /// them without shuffles), then per body the orientation and the element records.
 PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, double* __restrict L,
-                                       double* __restrict x, double* __restrict omega, double* __restrict q,
+                                       double* __restrict x, double* __restrict q,
                                        const double* __restrict force, const double* __restrict torque,
-                                       double* __restrict acc,
                                        const double* __restrict inv_mass, const double* __restrict inv_inertia,
                                        const double* __restrict I, double* __restrict ex, const double* __restrict ref_x,
-                                       const double* __restrict radius, ElementPos* __restrict xr,
+                                       ElementPos* __restrict xr,
                                        ElementKin* __restrict kin, double* __restrict d2, double* __restrict finite) {
   const double h = 0.5 * dt;
-  alignas(64) double hm[3 * kSphereChunk], im[3 * kSphereChunk], ii3[3 * kSphereChunk], rv[3 * kSphereChunk],
+  alignas(64) double hm[3 * kSphereChunk], ii3[3 * kSphereChunk], rv[3 * kSphereChunk],
       rw[3 * kSphereChunk], dx[3 * kSphereChunk];
   for (int i = 0; i < m; ++i) {
     hm[3 * i] = hm[3 * i + 1] = hm[3 * i + 2] = 0.5 * dt * inv_mass[i];
-    im[3 * i] = im[3 * i + 1] = im[3 * i + 2] = inv_mass[i];
     ii3[3 * i] = ii3[3 * i + 1] = ii3[3 * i + 2] = inv_inertia[i];
   }
   for (int c = 0; c < 3 * m; ++c) {
@@ -37,10 +35,8 @@ PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, d
     const double vc = v[c] + f * hm[c];  // kick by dt/2
     const double Lc = L[c] + t * h;
     const double xc = x[c] + vc * dt;  // drift
-    acc[c] = f * im[c];
     v[c] = vc;
-    L[c] = Lc;
-    omega[c] = Lc * ii;
+    L[c] = Lc;  // ω = L/I: the final kick writes it (here only the orientation needs it)
     x[c] = xc;
     ex[c] = xc;
     dx[c] = xc - ref_x[c];
@@ -49,16 +45,19 @@ PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, d
   }
   // Per body, in separate simple loops (one long loop body spills and shuffles more than
   // these do together).
-  for (int i = 0; i < m; ++i) {  // q̇ = ½ (0, ω) q, first order, renormalised
-    const double a0 = h * omega[3 * i], a1 = h * omega[3 * i + 1], a2 = h * omega[3 * i + 2];
-    const double qx = q[4 * i], qy = q[4 * i + 1], qz = q[4 * i + 2], qw = q[4 * i + 3];
-    const double nx = qx + (a0 * qw + a1 * qz - a2 * qy), ny = qy + (a1 * qw + a2 * qx - a0 * qz);
-    const double nz = qz + (a2 * qw + a0 * qy - a1 * qx), nw = qw - (a0 * qx + a1 * qy + a2 * qz);
-    const double qs = 1.0 / std::sqrt(nx * nx + ny * ny + nz * nz + nw * nw);
-    q[4 * i] = nx * qs;
-    q[4 * i + 1] = ny * qs;
-    q[4 * i + 2] = nz * qs;
-    q[4 * i + 3] = nw * qs;
+  if (q) {  // the orientation, if tracked
+    for (int i = 0; i < m; ++i) {  // q̇ = ½ (0, ω) q, first order, renormalised
+      const double a0 = h * (L[3 * i] * inv_inertia[i]), a1 = h * (L[3 * i + 1] * inv_inertia[i]),
+                   a2 = h * (L[3 * i + 2] * inv_inertia[i]);
+      const double qx = q[4 * i], qy = q[4 * i + 1], qz = q[4 * i + 2], qw = q[4 * i + 3];
+      const double nx = qx + (a0 * qw + a1 * qz - a2 * qy), ny = qy + (a1 * qw + a2 * qx - a0 * qz);
+      const double nz = qz + (a2 * qw + a0 * qy - a1 * qx), nw = qw - (a0 * qx + a1 * qy + a2 * qz);
+      const double qs = 1.0 / std::sqrt(nx * nx + ny * ny + nz * nz + nw * nw);
+      q[4 * i] = nx * qs;
+      q[4 * i + 1] = ny * qs;
+      q[4 * i + 2] = nz * qs;
+      q[4 * i + 3] = nw * qs;
+    }
   }
   for (int i = 0; i < m; ++i) {
     const double* xi = x + 3 * i;
@@ -70,7 +69,6 @@ PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, d
     xr[i].x = x[3 * i];
     xr[i].y = x[3 * i + 1];
     xr[i].z = x[3 * i + 2];
-    xr[i].r = radius[i];
   }
   for (int i = 0; i < m; ++i) {
     const double* w = rw + 3 * i;
@@ -113,9 +111,9 @@ DriftResult kick_drift_spheres(const SphereRun& s, double dt) {
   for (int c = 0; c < s.n; c += kSphereChunk) {
     const int m = std::min(kSphereChunk, s.n - c);
     const double* ref_x = s.ref_x ? s.ref_x + 3 * c : s.force + 3 * c;  // untracked: any read-only array
-    kick_drift_chunk(m, dt, s.v + 3 * c, s.L + 3 * c, s.x + 3 * c, s.omega + 3 * c, s.q + 4 * c, s.force + 3 * c,
-                     s.torque + 3 * c, s.acc + 3 * c, s.inv_mass + c, s.inv_inertia + c, s.inertia + c, s.ex + 3 * c, ref_x,
-                     s.radius + c, s.xr + c, s.kin + c, d2, finite);
+    kick_drift_chunk(m, dt, s.v + 3 * c, s.L + 3 * c, s.x + 3 * c, s.q ? s.q + 4 * c : nullptr,
+                     s.force + 3 * c, s.torque + 3 * c, s.inv_mass + c, s.inv_inertia + c, s.inertia + c,
+                     s.ex + 3 * c, ref_x, s.xr + c, s.kin + c, d2, finite);
     for (int i = 0; i < m; ++i) {
       if (s.ref_x) out.max_disp2 = std::max(out.max_disp2, d2[i]);
       if (finite[i] == 0.0 && out.first_bad < 0) out.first_bad = c + i;

@@ -2,7 +2,7 @@
 // Velocity-Verlet kicks and drift of plain sphere bodies (one element at the centre,
 // isotropic inertia), a run of consecutive bodies at a time, in loops the compiler
 // vectorises. The formulas are the engine's (kick_body, refresh_records); a sphere's
-// orientation follows q̇ = ½(0, ω)q to first order, as it only labels the sphere.
+// orientation, if it is tracked, follows q̇ = ½(0, ω)q to first order, as it only labels the sphere.
 #include "element_records.hpp"
 
 namespace pb::dem {
@@ -16,13 +16,12 @@ inline constexpr int kSphereChunk = 256;
 /// first element.
 struct SphereRun {
   int n = 0;
-  double *v, *L, *x, *omega, *q;
+  double *v, *L, *x, *omega;
+  double* q;  ///< orientations, or nullptr: not tracked
   const double *force, *torque, *inv_mass, *inertia, *inv_inertia;  // (inverse) inertia: 1 per body
-  double* acc;  ///< per element: the body's acceleration F/m over the step (written)
   double* ex;            ///< element centres (3 per element)
   const double* ref_x;   ///< element centres at the last neighbour build (nullptr: not tracked)
-  const double* radius;  ///< element radii
-  ElementPos* xr;
+  ElementPos* xr;        ///< x, y, z are written; r is constant
   ElementKin* kin;       ///< v, w and roll_cap are written; m is constant
 };
 
@@ -31,8 +30,8 @@ struct DriftResult {
   double max_disp2 = 0.0; ///< largest squared element displacement from ref_x
 };
 
-/// First half kick (v += F dt/2m, L += τ dt/2, ω = L/I), drift (x += v dt, q̇ = ½(0, ω)q to
-/// first order, renormalised), element centres, and the element records at the force time
+/// First half kick (v += F dt/2m, L += τ dt/2; ω is left to the final kick), drift (x += v dt, and if q is given
+/// q̇ = ½(0, ω)q to first order, renormalised), element centres, and the element records at the force time
 /// (v and ω predicted with the previous F and τ, |L|/dt; the acceleration F/m). The engine
 /// adds the sub-stepped contacts' impulses (few bodies) around it.
 DriftResult kick_drift_spheres(const SphereRun& run, double dt);

@@ -412,8 +412,10 @@ TEST(ContactLaw, BatchKernelSubstepsImpactsOnly) {
   PairBatch& b = *batch;
   const PairLaw p = law(0.0, 0.3);
   b.fill_law(p);
-  const std::vector<Eigen::Vector3d> acc(8, Eigen::Vector3d::Zero());
-  b.acc = acc.data();
+  const std::vector<int> body{0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+  const std::vector<Eigen::Vector3d> zero(10, Eigen::Vector3d::Zero());
+  const std::vector<double> inv_mass(10, 1e6);
+  b.acc = {body.data(), zero.data(), zero.data(), inv_mass.data(), 1.0 / 2e-6};
   const double r = 5e-4, m = 1e-6, dt = 2e-6, delta = 1e-7;
   const int n = 5;
   for (int c = 0; c < n; ++c) {

@@ -71,6 +71,8 @@ TEST(ScenarioFile, TheDocumentedKeysLoad) {
   EXPECT_GT(resolve_time_step(s), 0.0);
   EXPECT_TRUE(s.substep_normal);  // the default
   EXPECT_FALSE(load_text(dir, replace(kGood, "seed: 3", "seed: 3\nnormal_integration: verlet")).substep_normal);
+  EXPECT_FALSE(s.sphere_orientation);  // the default: a sphere's orientation is not integrated
+  EXPECT_TRUE(load_text(dir, replace(kGood, "seed: 3", "seed: 3\nsphere_orientation: true")).sphere_orientation);
   // Rayleigh step of the smallest element sphere (0.4 mm), thesis eq. 3.3.
   EXPECT_NEAR(resolve_time_step(s), 0.2 * rayleigh_time(0.4e-3, s.materials.material(0)), 1e-15);
 }
@@ -133,6 +135,7 @@ TEST(ScenarioFile, BadInputNamesFileAndKey) {
   expect_error(dir, replace(kGood, "duration: 0.01", "duration: soon"), "duration: must be a number");
   expect_error(dir, replace(kGood, "seed: 3", "seed: 3\nnormal_integration: rk4"),
                "normal_integration: must be substeps or verlet, not 'rk4'");
+  expect_error(dir, replace(kGood, "seed: 3", "seed: 3\nsphere_orientation: 1"), "sphere_orientation: must be true or false");
   // A byte that is not UTF-8 (found by fuzz_scenario: it reached the error message as an
   // "internal error" from the JSON library).
   expect_error(dir, replace(kGood, "duration: 0.01", "duration: \x85.01"), "not UTF-8 text");

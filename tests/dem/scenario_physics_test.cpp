@@ -170,6 +170,35 @@ TEST(Clump, TorqueFreeRotationConservesMomentumAndEnergy) {
   EXPECT_GT((sim.bodies().omega[0] - w0).norm(), 0.05 * w0.norm());  // it really tumbles
 }
 
+// A sphere's orientation changes nothing else: integrated (q̇ = ½(0, ω)q) only when asked
+// for, and the motion is the same bit for bit either way.
+TEST(Sphere, OrientationIsTrackedOnlyOnRequest) {
+  Interaction in;
+  std::vector<Eigen::Vector3d> x, w;
+  for (bool track : {false, true}) {
+    Scenario s = base_scenario(in);
+    s.sphere_orientation = track;
+    s.gravity = {0, 0, -kG};
+    Particle p = ball({0, 0, 0}, {0.01, 0, 0});
+    p.angular_velocity = {0.0, 0.0, 20.0};
+    s.particles.push_back(p);
+    s.time_step = 1e-5;
+    Simulation sim(std::move(s));
+    for (int i = 0; i < 5000; ++i) sim.step();  // 0.05 s: 1 rad about z
+    const Eigen::AngleAxisd turned(sim.bodies().q[0]);
+    if (track) {
+      EXPECT_NEAR(turned.angle(), 1.0, 1e-6);
+      EXPECT_NEAR(turned.axis().z(), 1.0, 1e-12);
+    } else {
+      EXPECT_EQ(sim.bodies().q[0].coeffs(), Eigen::Quaterniond::Identity().coeffs());
+    }
+    x.push_back(sim.bodies().x[0]), w.push_back(sim.bodies().omega[0]);
+  }
+  EXPECT_EQ(x[0], x[1]);
+  EXPECT_EQ(w[0], w[1]);
+  EXPECT_NEAR(x[0].z(), -0.5 * kG * 0.05 * 0.05, 1e-9);  // it did fall
+}
+
 TEST(Clump, RestsOnAStableFace) {
   // Three spheres in a row: stable lying down, unstable standing on an end.
   Interaction in;

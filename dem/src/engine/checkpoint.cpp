@@ -56,6 +56,7 @@ struct Fnv1a {
 std::uint64_t scenario_fingerprint(const Scenario& s) {
   Fnv1a f;
   f.add(s.seed), f.add(s.gravity), f.add(s.time_step), f.add(s.rayleigh_fraction), f.add(s.substep_normal);
+  f.add(s.sphere_orientation);
   const int nm = static_cast<int>(s.materials.size());
   f.add(nm);
   for (int a = 0; a < nm; ++a) {

@@ -140,9 +140,6 @@ struct Simulation::Impl {
   std::vector<int> elem_material;            // per element: its body's material
   std::vector<int> elem_has_arm;             // per element: 1 for a clump element (int: see collect_pairs)
   std::vector<Eigen::Vector3d> elem_arm;     // per element: centre − body centre (clumps; refreshed each step)
-  // Per element: its body's acceleration over the last step, all forces (F/m + impulse/(m dt));
-  // the other accelerations a sub-stepped normal contact sees (plain spheres; 0 for clumps).
-  std::vector<Eigen::Vector3d> elem_acc;
   std::vector<double> inv_mass;              // per body
   std::vector<Eigen::Vector3d> inv_inertia;  // per body, principal
   std::vector<double> sphere_inertia, sphere_inv_inertia;  // per body, I and 1/I (plain spheres: all axes alike)
@@ -286,6 +283,11 @@ struct Simulation::Impl {
   void kick_and_drift();
   /// Sphere bodies [lo, hi) of one run (their elements are consecutive too).
   SphereRun sphere_run(int lo, int hi, bool track);
+  /// The other accelerations a sub-stepped normal contact sees (its elements' bodies' over
+  /// the last step; plain spheres).
+  BodyAccelerations body_accelerations() const {
+    return {e.body.data(), b.force.data(), b.impulse.data(), inv_mass.data(), 1.0 / dt};
+  }
 
   // ---- contacts (pair_contacts.cpp, wall_contacts.cpp) and the force pass --------------
   struct Sink {

@@ -40,15 +40,14 @@ void Simulation::Impl::refresh_body_constants() {
   kin.resize(e.size());
   elem_material.resize(e.size());
   elem_arm.assign(e.size(), Eigen::Vector3d::Zero());
-  elem_acc.assign(e.size(), Eigen::Vector3d::Zero());
   elem_has_arm.resize(e.size());
   for (int k = 0; k < static_cast<int>(e.size()); ++k) {
     elem_material[k] = b.material[e.body[k]];
     elem_has_arm[k] = !shape_is_sphere[b.shape[e.body[k]]];
   }
-  // A sphere's constant record field, once (the sphere integrator writes only what changes).
+  // A sphere's constant record fields, once (the sphere integrator writes only what changes).
   for (const auto& [first, last] : sphere_runs)
-    for (int i = first; i < last; ++i) kin[body_first[i]].m = b.mass[i];
+    for (int i = first; i < last; ++i) kin[body_first[i]].m = b.mass[i], xr[body_first[i]].r = e.r[body_first[i]];
   derived_stale = false;
 }
 
@@ -71,8 +70,6 @@ void Simulation::Impl::refresh_records(int i, const Eigen::Matrix3d* R) {  // R:
     r.m = b.mass[i];
     r.roll_cap = cap;
   }
-  // As the sphere integrator computes it (F/m + (J/m)/dt), so that either path gives the same bits.
-  if (sphere) elem_acc[first] = b.force[i] * inv_mass[i] + (b.impulse[i] * inv_mass[i]) * (1.0 / dt);
 }
 
 void Simulation::Impl::refresh_all_records() {
@@ -128,9 +125,6 @@ void Simulation::Impl::kick_and_drift() {
             for (int k = first, last = body_end(i); k < last; ++k) disp2 = std::max(disp2, (e.x[k] - nl.ref_x[k]).squaredNorm());
           refresh_records(i, &R);
         });
-    // Their acceleration over the step counts the impulse (as refresh_records computes it).
-    for (int i : impulse_bodies)
-      if (blo <= i && i < bhi) elem_acc[body_first[i]] += (b.impulse[i] * inv_mass[i]) * (1.0 / dt);
   }
   max_disp2 = track ? disp2 : HUGE_VAL;
   if (bad >= 0)
@@ -145,11 +139,10 @@ SphereRun Simulation::Impl::sphere_run(int lo, int hi, bool track) {
   SphereRun r;
   r.n = hi - lo;
   r.v = b.v[lo].data(), r.L = b.L[lo].data(), r.x = b.x[lo].data(), r.omega = b.omega[lo].data();
-  r.q = b.q[lo].coeffs().data();
+  r.q = sc.sphere_orientation ? b.q[lo].coeffs().data() : nullptr;
   r.force = b.force[lo].data(), r.torque = b.torque[lo].data();
-  r.acc = elem_acc[k].data();
   r.inv_mass = &inv_mass[lo], r.inertia = &sphere_inertia[lo], r.inv_inertia = &sphere_inv_inertia[lo];
-  r.ex = e.x[k].data(), r.ref_x = track ? nl.ref_x[k].data() : nullptr, r.radius = &e.r[k];
+  r.ex = e.x[k].data(), r.ref_x = track ? nl.ref_x[k].data() : nullptr;
   r.xr = &xr[k], r.kin = &kin[k];
   return r;
 }

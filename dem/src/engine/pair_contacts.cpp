@@ -44,7 +44,7 @@ void Simulation::Impl::pair_contacts(const std::vector<PairRef>& pairs, Sink& si
   Eigen::Vector3d* __restrict T = sink.T;
   if (!uniform) pb.uniform_law = nullptr;
   else if (pb.uniform_law != uniform) pb.fill_law(*uniform);
-  pb.acc = elem_acc.data();
+  pb.acc = body_accelerations();
   const bool arms = !general_bodies.empty();  // some elements belong to clumps
   const std::size_t np = pairs.size();
   for (std::size_t start = 0; start < np;) {

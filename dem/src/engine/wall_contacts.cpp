@@ -88,7 +88,7 @@ void Simulation::Impl::add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d&
 template <class Done>
 void Simulation::Impl::flush_wall_lanes(WallLanes& w, Sink& sink, Done&& done) const {
   PairBatch& pb = *w.pb;
-  pb.acc = elem_acc.data();
+  pb.acc = body_accelerations();
   if (hertz_mindlin_wall_batch(pb, w.n, dt, sink.limit, w.arms, w.cohesive, sc.substep_normal) > 0)
     for (int c = 0; c < w.n; ++c)
       if (pb.touching[c] != 0.0) sink.overlap(pb.delta[c], pb.ri[c]);

@@ -13,7 +13,8 @@ namespace pb::dem {
 Scenario read_scenario(const ConfigNode& root, const std::string& lab_section) {
   if (!root.is_map()) root.fail("(top level)", "must be a mapping of keys");
   std::vector<std::string> keys = {"seed",      "gravity", "time_step", "duration", "materials", "interactions", "shapes",
-                                   "particles", "factories", "walls",   "output",   "domain",    "max_overlap", "normal_integration"};
+                                   "particles", "factories", "walls",   "output",   "domain",    "max_overlap", "normal_integration",
+                                   "sphere_orientation"};
   if (!lab_section.empty()) keys.push_back(lab_section);
   root.allow(keys);
   const bool lab = !lab_section.empty();
@@ -44,6 +45,7 @@ Scenario read_scenario(const ConfigNode& root, const std::string& lab_section) {
       root.fail("normal_integration", fmt::format("must be substeps or verlet, not '{}'", ni));
     s.substep_normal = ni == "substeps";
   }
+  s.sphere_orientation = root.boolean("sphere_orientation", s.sphere_orientation);
   read_materials(root, s);
   read_shapes(root, s);
   read_bodies(root, s);

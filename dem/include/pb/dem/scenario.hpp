@@ -127,6 +127,10 @@ struct Scenario {
   /// within 0.5 % at 20 % of the Rayleigh time), or one force evaluation per step (false: the
   /// velocity-Verlet force of LIGGGHTS and EDEM). JKR and clump contacts are always the latter.
   bool substep_normal = true;
+  /// Integrate plain spheres' orientation (q̇ = ½(0, ω)q). It labels a sphere and changes
+  /// nothing else, so it is off by default, as in LIGGGHTS' atom_style sphere: a sphere keeps
+  /// its initial orientation (about a tenth of the step in a dilute flow). Clumps always turn.
+  bool sphere_orientation = false;
   /// Checks cross-references and values; throws pb::Error naming the key.
   void check() const;
   /// Index of the shape named `name`, or −1.
