@@ -85,28 +85,33 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
   // One pass over the cells into per-thread buffers (kept between builds: no allocation
   // once warm), each row sorted as it is made, then copied into the CSR arrays. A row's
   // partners are appended branch-free (written, then kept or overwritten): whether a
-  // candidate passes is a coin toss the branch predictor cannot learn.
-  auto visit = [&](int i, std::vector<int>& buf) {
+  // candidate passes is a coin toss the branch predictor cannot learn. The buffer grows
+  // once per element at most (by doubling), not per cell row: `used` is its filled part.
+  auto visit = [&](int i, std::vector<int>& buf, std::size_t used) {
     const long cx = cells.coord[i][0], cy = cells.coord[i][1], cz = cells.coord[i][2];
     const long x_lo = std::max(0L, cx - 1), x_hi = std::min(dims[0] - 1, cx + 1);
-    const Eigen::Vector3d xi = x[i];
-    const double ri = r[i];
-    const int bi = body[i];
+    int first[9], last[9], rows = 0;
+    std::size_t candidates = 0;
     for (long Z = std::max(0L, cz - 1); Z <= std::min(dims[2] - 1, cz + 1); ++Z)
       for (long Y = std::max(0L, cy - 1); Y <= std::min(dims[1] - 1, cy + 1); ++Y) {
         const long row = dims[0] * (Y + dims[1] * Z);
-        const int k0 = start[row + x_lo], k1 = start[row + x_hi + 1];
-        std::size_t used = buf.size();
-        buf.resize(used + (k1 - k0));
-        int* out = buf.data();
-        for (int k = k0; k < k1; ++k) {
-          const int q = items[k];
-          const double lim = ri + cells.r[k] + reach;
-          out[used] = q;
-          used += (q > i) & (cells.body[k] != bi) & ((cells.x[k] - xi).squaredNorm() < lim * lim);
-        }
-        buf.resize(used);
+        first[rows] = start[row + x_lo], last[rows] = start[row + x_hi + 1];
+        candidates += last[rows] - first[rows];
+        ++rows;
       }
+    if (buf.size() < used + candidates) buf.resize(std::max(2 * buf.size(), used + candidates));
+    int* out = buf.data();
+    const Eigen::Vector3d xi = x[i];
+    const double ri = r[i];
+    const int bi = body[i];
+    for (int w = 0; w < rows; ++w)
+      for (int k = first[w]; k < last[w]; ++k) {
+        const int q = items[k];
+        const double lim = ri + cells.r[k] + reach;
+        out[used] = q;
+        used += (q > i) & (cells.body[k] != bi) & ((cells.x[k] - xi).squaredNorm() < lim * lim);
+      }
+    return used;
   };
   scratch.resize(std::max(team, 1));
 #pragma omp parallel num_threads(std::max(team, 1))
@@ -116,12 +121,14 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
     const int end = static_cast<int>(static_cast<long>(n) * (tid + 1) / nth);
     auto& buf = scratch[tid].v;
     buf.clear();
+    std::size_t used = 0;
     for (int i = begin; i < end; ++i) {
-      const std::size_t row = buf.size();
-      visit(i, buf);
-      sort_row(buf.data() + row, buf.data() + buf.size());
-      offset[i + 1] = static_cast<int>(buf.size() - row);
+      const std::size_t row = used;
+      used = visit(i, buf, used);
+      sort_row(buf.data() + row, buf.data() + used);
+      offset[i + 1] = static_cast<int>(used - row);
     }
+    buf.resize(used);
 #pragma omp barrier
 #pragma omp single
     {
