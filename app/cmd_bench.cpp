@@ -195,7 +195,8 @@ int bench_whole_pour(const PourArgs& a) {
       rows.push_back({{"threads", th}, {"bodies", sim.bodies().size()}, {"steps", a.steps}, {"wall_seconds", wall},
                       {"sphere_steps_per_s", element_steps / wall}, {"busy_processes", a.busy},
                       {"speed_up_over_first_row", base / wall}, {"fraction_of_steps_on_fewer_threads", fewer},
-                      {"neighbour_builds", sim.stats().neighbour_builds}, {"surface_energy", gamma}, {"wall_over_non_cohesive", wall / hertz_wall}});
+                      {"neighbour_builds", sim.stats().neighbour_builds}, {"surface_energy", gamma},
+                      {"wall_over_non_cohesive", wall / hertz_wall}});
     }
   }
   if (!a.json.empty()) write_file_atomic(a.json, nlohmann::json{{"units", {{"wall_seconds", "s"}, {"sphere_steps_per_s", "1/s"}}}, {"rows", rows}}.dump(2) + "\n");

@@ -2,7 +2,8 @@
 // Velocity-Verlet kicks and drift of plain sphere bodies (one element at the centre,
 // isotropic inertia), a run of consecutive bodies at a time, in loops the compiler
 // vectorises. The formulas are the engine's (kick_body, refresh_records); a sphere's
-// orientation, if it is tracked, follows q̇ = ½(0, ω)q to first order, as it only labels the sphere.
+// orientation, if it is tracked, follows q̇ = ½(0, ω)q to first order, as it only labels
+// the sphere.
 #include "element_records.hpp"
 
 namespace pb::dem {
@@ -30,10 +31,10 @@ struct DriftResult {
   double max_disp2 = 0.0; ///< largest squared element displacement from ref_x
 };
 
-/// First half kick (v += F dt/2m, L += τ dt/2; ω is left to the final kick), drift (x += v dt, and if q is given
-/// q̇ = ½(0, ω)q to first order, renormalised), element centres, and the element records at the force time
-/// (v and ω predicted with the previous F and τ, |L|/dt; the acceleration F/m). The engine
-/// adds the sub-stepped contacts' impulses (few bodies) around it.
+/// First half kick (v += F dt/2m, L += τ dt/2; ω is left to the final kick), drift (x += v dt,
+/// and if q is given q̇ = ½(0, ω)q to first order, renormalised), element centres, and the
+/// element records at the force time (v and ω predicted with the previous F and τ, |L|/dt).
+/// The engine adds the sub-stepped contacts' impulses (few bodies) around it.
 DriftResult kick_drift_spheres(const SphereRun& run, double dt);
 
 /// Final half kick by h; returns the run's kinetic energy ½mv² + ½ω·L.

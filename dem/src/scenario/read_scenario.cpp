@@ -12,9 +12,9 @@ namespace pb::dem {
 
 Scenario read_scenario(const ConfigNode& root, const std::string& lab_section) {
   if (!root.is_map()) root.fail("(top level)", "must be a mapping of keys");
-  std::vector<std::string> keys = {"seed",      "gravity", "time_step", "duration", "materials", "interactions", "shapes",
-                                   "particles", "factories", "walls",   "output",   "domain",    "max_overlap", "normal_integration",
-                                   "sphere_orientation"};
+  std::vector<std::string> keys = {"seed",      "gravity",   "time_step", "duration", "materials",
+                                   "interactions", "shapes", "particles", "factories", "walls",
+                                   "output",    "domain",    "max_overlap", "normal_integration", "sphere_orientation"};
   if (!lab_section.empty()) keys.push_back(lab_section);
   root.allow(keys);
   const bool lab = !lab_section.empty();
