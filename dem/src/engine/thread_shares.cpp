@@ -27,16 +27,22 @@ void Simulation::Impl::partition_contacts(int threads) {
       if (nl.offset[i + 1] > nl.offset[i]) hi = std::max(hi, nl.j[nl.offset[i + 1] - 1] + 1);  // rows are sorted
     part.written_end[t] = hi;
   }
-  // The drift's shares: equal integration cost (kSphereWork per plain sphere, kClumpWork
-  // per clump element), cut at body boundaries.
+  // The drift's shares. Plain spheres: the bodies of the contact shares, so a thread
+  // drifts the spheres whose records its contacts read next (a sphere's drift is a few
+  // loads and stores, and a record written by the other core is a cache miss there).
+  // Clumps: equal integration cost (kClumpWork per element, kSphereWork per plain sphere),
+  // cut at body boundaries, as a clump's drift (its rotation) outweighs those misses.
   const int nb = static_cast<int>(b.size());
-  std::vector<long> drift(ne + 1, 0);
-  for (int i = 0; i < ne; ++i) drift[i + 1] = drift[i] + (elem_has_arm[i] ? kClumpWork : kSphereWork);
+  auto body_at = [&](long k) { return k >= ne ? nb : e.body[k]; };
   part.drift_first.assign(threads + 1, nb);
   part.drift_first[0] = 0;
-  for (int t = 1; t < threads; ++t) {
-    const long k = std::lower_bound(drift.begin(), drift.end(), drift[ne] * t / threads) - drift.begin();
-    part.drift_first[t] = k >= ne ? nb : e.body[k];
+  if (general_bodies.empty()) {
+    for (int t = 1; t < threads; ++t) part.drift_first[t] = body_at(part.first[t]);
+  } else {
+    std::vector<long> drift(ne + 1, 0);
+    for (int i = 0; i < ne; ++i) drift[i + 1] = drift[i] + (elem_has_arm[i] ? kClumpWork : kSphereWork);
+    for (int t = 1; t < threads; ++t)
+      part.drift_first[t] = body_at(std::lower_bound(drift.begin(), drift.end(), drift[ne] * t / threads) - drift.begin());
   }
   part.threads = threads;
   part.build = stats.neighbour_builds;
@@ -52,10 +58,11 @@ std::array<int, 2> Simulation::Impl::body_share(int tid, int nth) const {
   return {tid == 0 ? 0 : body_at(part.first[tid]), body_at(part.first[tid + 1])};
 }
 
-/// Bodies [lo, hi) that thread tid drifts: shares of equal integration cost. The drift is a
-/// phase of its own (the contact loop waits for all of it), so the contact shares, which
-/// give the thread with the floor's wall contacts fewer bodies, would leave the other
-/// thread drifting longer. Which thread drifts a body does not change its result.
+/// Bodies [lo, hi) that thread tid drifts (see partition_contacts). With clumps, shares of
+/// equal integration cost: the drift is a phase of its own (the contact loop waits for all
+/// of it), and the contact shares, which give the thread with the floor's wall contacts
+/// fewer bodies, would leave the other thread drifting longer. Which thread drifts a body
+/// does not change its result.
 std::array<int, 2> Simulation::Impl::drift_share(int tid, int nth) const {
   const int nb = static_cast<int>(b.size()), ne = static_cast<int>(e.size());
   if (part.threads != nth || part.first.back() != ne || part.drift_first.back() != nb)
