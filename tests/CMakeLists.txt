@@ -30,7 +30,8 @@ add_executable(pb_dem_tests
   dem/cli_run_test.cpp
   dem/lab_measure_test.cpp
   dem/lab_cli_test.cpp
-  dem/drum_cli_test.cpp)
+  dem/drum_cli_test.cpp
+  dem/done_mark_test.cpp)
 target_include_directories(pb_dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/dem/src ${PROJECT_SOURCE_DIR}/lab/src)  # pair_batch.hpp
 target_link_libraries(pb_dem_tests PRIVATE pb_lab pb_dem pb_core GTest::gtest_main pb_warnings nlohmann_json::nlohmann_json
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)

@@ -218,6 +218,11 @@ void Simulation::Impl::rebuild() {
   }
   build_plane_candidates();
   list_wall_elements();
+  build_domain_margin = HUGE_VAL;
+  if (sc.domain)
+    for (const Eigen::Vector3d& x : b.x)
+      build_domain_margin = std::min(
+          {build_domain_margin, (x - sc.domain->min()).minCoeff(), (sc.domain->max() - x).minCoeff()});
   ++stats.neighbour_builds;
   rebuild_needed = false;
   max_disp2 = 0.0;
@@ -226,21 +231,43 @@ void Simulation::Impl::rebuild() {
 bool Simulation::Impl::needs_rebuild() const {
   if (rebuild_needed) return true;
   if (max_disp2 > 0.25 * skin * skin) return true;  // an element moved more than skin/2
-  // A wall that moved half a skin since the build (its candidates were found at its old place).
-  auto moved = [&](int wall, const Eigen::Vector3d& at_build) {
-    return (sc.walls[wall].motion.displacement(t) - at_build).norm() > 0.5 * skin;
-  };
+  return walls_moved_since_build(t);
+}
+
+/// A wall that at time `at` has moved half a skin since the build (its candidates were
+/// found at its old place).
+bool Simulation::Impl::walls_moved_since_build(double at) const {
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const Motion& mo = sc.walls[meshes[m].wall].motion;
     // A turning mesh: its farthest point moved by the chord 2 r sin(Δθ/2) on top of u.
     const double turn = mo.spin.active() ? 2.0 * mesh_spin_radius[m] *
-                                               std::abs(std::sin(0.5 * (mo.spin.angle_at(t) - mesh_ref_angle[m])))
+                                               std::abs(std::sin(0.5 * (mo.spin.angle_at(at) - mesh_ref_angle[m])))
                                          : 0.0;
-    if ((mo.displacement(t) - mesh_ref_disp[m]).norm() + turn > 0.5 * skin) return true;
+    if ((mo.displacement(at) - mesh_ref_disp[m]).norm() + turn > 0.5 * skin) return true;
   }
   for (std::size_t p = 0; p < planes.size(); ++p)
-    if (moved(planes[p].wall, plane_ref_disp[p])) return true;
+    if ((sc.walls[planes[p].wall].motion.displacement(at) - plane_ref_disp[p]).norm() > 0.5 * skin) return true;
   return false;
+}
+
+bool Simulation::Impl::drift_in_force_pass() const {
+  if (!fuse_allowed || derived_stale || rebuild_needed || !general_bodies.empty() || nl.ref_x.size() != e.size()) return false;
+  // The bound with room for rounding (it and the drift round differently).
+  const double bound = next_drift_bound * (1.0 + 1e-6) + 1e-6 * skin;
+  // No element passes skin/2 from where it was at the build: the drift's own test
+  // (needs_rebuild) would then not rebuild either.
+  if (!((std::sqrt(max_disp2) + bound) * (1.0 + 1e-9) < 0.5 * skin)) return false;
+  // Nobody leaves the domain (a body is within its displacement since the build of where
+  // it was then).
+  if (!(build_domain_margin - std::sqrt(max_disp2) > bound)) return false;
+  const double at = t + dt;
+  for (std::size_t f = 0; f < factories.size(); ++f)
+    if (!factory_idle(f, at, step_index + 1)) return false;
+  if (walls_moved_since_build(at)) return false;
+  const int ne = static_cast<int>(e.size());
+  const int threads = e.size() > kParallelMin ? omp_get_max_threads() : 1;
+  return part.threads == threads && part.build == stats.neighbour_builds && part.first.back() == ne &&
+         part.own_end.size() == static_cast<std::size_t>(threads);
 }
 
 void Simulation::Impl::remove_escaped() {
@@ -280,18 +307,26 @@ void Simulation::Impl::check_energy_surge() {
 }
 
 void Simulation::Impl::step() {
-  kick_and_drift();
-  t += dt;
-  ++step_index;
-  remove_escaped();
-  run_factories();
-  if (needs_rebuild()) {
-    // After insertions (a factory places bodies at random) and every kSortEvery builds.
-    if (bodies_changed || stats.neighbour_builds % kSortEvery == 0) sort_bodies_spatially();
-    rebuild();
+  if (drift_in_force_pass()) {  // most steps: the drift is then in the force pass's threads
+    t += dt;
+    ++step_index;
+    bodies_changed = false;
+    compute_forces(/*predicted=*/true, /*kick=*/0.5 * dt, /*drift=*/true);
+    ++fused_steps;
+  } else {
+    kick_and_drift();
+    t += dt;
+    ++step_index;
+    remove_escaped();
+    run_factories();
+    if (needs_rebuild()) {
+      // After insertions (a factory places bodies at random) and every kSortEvery builds.
+      if (bodies_changed || stats.neighbour_builds % kSortEvery == 0) sort_bodies_spatially();
+      rebuild();
+    }
+    // Bodies inserted or removed this step invalidate the velocities predicted in the drift.
+    compute_forces(/*predicted=*/!bodies_changed, /*kick=*/0.5 * dt);  // and the final half kick
   }
-  // Bodies inserted or removed this step invalidate the velocities predicted in the drift.
-  compute_forces(/*predicted=*/!bodies_changed, /*kick=*/0.5 * dt);  // and the final half kick
   ++stats.steps;
   if (tuner.fewer()) ++stats.steps_on_fewer_threads;
   check_energy_surge();
@@ -313,6 +348,8 @@ void Simulation::step() {
 }
 
 void Simulation::set_threads_in_use(int n) { impl_->tuner.fixed = std::max(0, n); }
+void Simulation::set_drift_in_force_pass(bool allowed) { impl_->fuse_allowed = allowed; }
+long Simulation::steps_drifted_in_force_pass() const { return impl_->fused_steps; }
 
 void Simulation::run_until(double t_end, const std::function<void()>& after_step) {
   while (impl_->t < t_end - 0.5 * impl_->dt) {

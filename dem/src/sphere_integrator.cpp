@@ -85,21 +85,24 @@ PB_VECTOR_CLONES void kick_chunk(int m, double h, double* __restrict v, double* 
                                  double* __restrict omega, const double* __restrict force,
                                  const double* __restrict torque, const double* __restrict inv_mass,
                                  const double* __restrict inv_inertia, const double* __restrict mass,
-                                 double* __restrict energy) {
+                                 double* __restrict energy, double* __restrict drift_v2) {
   for (int i = 0; i < m; ++i) {
     const double hm = h * inv_mass[i], ii = inv_inertia[i];
-    double v2 = 0.0, wl = 0.0;
+    double v2 = 0.0, wl = 0.0, p2 = 0.0;
     for (int d = 0; d < 3; ++d) {
       const double vd = v[3 * i + d] + force[3 * i + d] * hm;
       const double Ld = L[3 * i + d] + torque[3 * i + d] * h;
       const double wd = Ld * ii;
+      const double pd = vd + force[3 * i + d] * hm;  // the next drift's velocity
       v[3 * i + d] = vd;
       L[3 * i + d] = Ld;
       omega[3 * i + d] = wd;
       v2 += vd * vd;
       wl += wd * Ld;
+      p2 += pd * pd;
     }
     energy[i] = 0.5 * mass[i] * v2 + 0.5 * wl;
+    drift_v2[i] = p2;
   }
 }
 
@@ -122,15 +125,20 @@ DriftResult kick_drift_spheres(const SphereRun& s, double dt) {
   return out;
 }
 
-double kick_spheres(const SphereRun& s, double h, const double* mass) {
-  double energy[kSphereChunk], sum = 0.0;
+KickResult kick_spheres(const SphereRun& s, double h, const double* mass) {
+  double energy[kSphereChunk], drift_v2[kSphereChunk];
+  KickResult out;
   for (int c = 0; c < s.n; c += kSphereChunk) {
     const int m = std::min(kSphereChunk, s.n - c);
     kick_chunk(m, h, s.v + 3 * c, s.L + 3 * c, s.omega + 3 * c, s.force + 3 * c, s.torque + 3 * c, s.inv_mass + c,
-               s.inv_inertia + c, mass + c, energy);
-    for (int i = 0; i < m; ++i) sum += energy[i];
+               s.inv_inertia + c, mass + c, energy, drift_v2);
+    for (int i = 0; i < m; ++i) {
+      out.kinetic += energy[i];
+      if (!(drift_v2[i] <= out.max_drift_v2))  // larger, or not a number: no bound
+        out.max_drift_v2 = drift_v2[i] > out.max_drift_v2 ? drift_v2[i] : HUGE_VAL;
+    }
   }
-  return sum;
+  return out;
 }
 
 }  // namespace pb::dem

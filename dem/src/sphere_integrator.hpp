@@ -37,7 +37,14 @@ struct DriftResult {
 /// The engine adds the sub-stepped contacts' impulses (few bodies) around it.
 DriftResult kick_drift_spheres(const SphereRun& run, double dt);
 
-/// Final half kick by h; returns the run's kinetic energy ½mv² + ½ω·L.
-double kick_spheres(const SphereRun& run, double h, const double* mass);
+struct KickResult {
+  double kinetic = 0.0;       ///< ½mv² + ½ω·L of the run
+  /// The largest |v + F h/m|² (with the kick's F: the velocity the next drift moves a body
+  /// by, before any sub-stepped impulse); HUGE_VAL if one is not a number.
+  double max_drift_v2 = 0.0;
+};
+
+/// Final half kick by h.
+KickResult kick_spheres(const SphereRun& run, double h, const double* mass);
 
 }  // namespace pb::dem

@@ -80,6 +80,64 @@ TEST(Checkpoint, TheThreadsInUseDoNotChangeTheResult) {
   expect_identical(fixed, varied);
 }
 
+/// 1,500 plain spheres rained onto a floor (a factory, over 0.03 s) that spreads them past
+/// the domain's sides, where they are lost: insertions, losses and neighbour builds, and
+/// between them steps that drift in the force pass.
+Scenario sphere_rain() {
+  Interaction in;
+  in.restitution = 0.3;
+  in.friction = 0.5;
+  in.rolling_friction = 0.05;
+  Scenario s = base_scenario(in);
+  s.gravity = {0, 0, -9.81};
+  s.rayleigh_fraction = 0.2;
+  s.walls.push_back(plane_wall({0, 0, 0}, {0, 0, 1}));
+  s.domain = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, -1e-3), Eigen::Vector3d(12e-3, 12e-3, 30e-3));
+  Factory f;
+  f.count = 1500;
+  f.region_min = {2e-3, 2e-3, 2e-3};
+  f.region_max = {10e-3, 10e-3, 12e-3};
+  f.velocity = {0, 0, -0.5};
+  s.factories.push_back(f);
+  return s;
+}
+
+// The drift in the force pass is an exact shortcut: the same steps with the drift on its own
+// give every bit again, on two threads, through insertions and losses.
+TEST(Checkpoint, TheDriftInTheForcePassChangesNoBit) {
+  const Threads two(2);
+  Simulation fused(sphere_rain()), apart(sphere_rain());
+  apart.set_drift_in_force_pass(false);
+  for (int i = 0; i < 6000; ++i) {
+    fused.step();
+    apart.step();
+  }
+  ASSERT_GT(fused.elements().size(), 512u);  // above the one-thread limit
+  EXPECT_GT(fused.stats().inserted, 900);
+  EXPECT_GT(fused.stats().lost, 0);
+  EXPECT_EQ(fused.stats().lost, apart.stats().lost);
+  EXPECT_EQ(fused.stats().neighbour_builds, apart.stats().neighbour_builds);
+  EXPECT_GT(fused.steps_drifted_in_force_pass(), 3000);
+  EXPECT_EQ(apart.steps_drifted_in_force_pass(), 0);
+
+  expect_identical(fused, apart);
+}
+
+TEST(Checkpoint, ASpherePourResumesBitForBitOnTwoThreads) {
+  const Threads two(2);
+  pb::test::TempDir dir;
+  Simulation whole(sphere_rain());
+  for (int i = 0; i < 6000; ++i) whole.step();
+  Simulation first(sphere_rain());
+  for (int i = 0; i < 3000; ++i) first.step();
+  first.save_checkpoint(dir / "ck.bin");
+  Simulation second(sphere_rain());
+  second.load_checkpoint(dir / "ck.bin");
+  for (int i = 0; i < 3000; ++i) second.step();
+  EXPECT_GT(second.steps_drifted_in_force_pass(), 1000);
+  expect_identical(whole, second);
+}
+
 TEST(Checkpoint, AResumeWithoutThreadsTakesTheCheckpointsCount) {
   pb::test::TempDir dir;
   {

@@ -368,6 +368,10 @@ void Simulation::load_checkpoint(const std::filesystem::path& path) {
     throw Error(fmt::format("dem: checkpoint '{}' does not fit this scenario ({})", file, what));
   m.pending_new_to_old.clear();
   m.list_wall_elements();
+  m.own_rows();
+  m.next_drift_bound = HUGE_VAL;  // not saved: steps after a load drift on their own until
+  m.build_domain_margin = -HUGE_VAL;  // the next kick and neighbour build make these again
+  m.fused_steps = 0;
   m.derived_stale = true;
 }
 

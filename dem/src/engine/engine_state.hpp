@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "done_mark.hpp"
 #include "element_records.hpp"
 #include "mesh_wall.hpp"
 #include "neighbour_list.hpp"
@@ -150,6 +151,14 @@ struct Simulation::Impl {
   std::vector<char> has_impulse;  // per body
   bool derived_stale = true;                 // bodies added/removed/loaded since the last refresh
   double max_disp2 = 0.0;                    // largest squared element displacement since the build
+  /// From the last final kick of plain spheres: no body moves farther than this in the
+  /// coming drift (HUGE_VAL: not known, as after a load or with clumps).
+  double next_drift_bound = HUGE_VAL;
+  bool fuse_allowed = true;  // Simulation::set_drift_in_force_pass
+  long fused_steps = 0;      // steps that drifted in the force pass
+  /// The smallest distance of a body centre to the domain's faces at the last neighbour
+  /// build (−HUGE_VAL: not known, as after a load; HUGE_VAL: no domain).
+  double build_domain_margin = -HUGE_VAL;
 
   std::vector<std::array<int, 2>> sphere_runs;  // [first, last) runs of consecutive plain sphere bodies
   std::vector<int> general_bodies;              // the other bodies (clumps)
@@ -212,14 +221,18 @@ struct Simulation::Impl {
   std::vector<std::unique_ptr<PairBatch>> wall_batches;  // and for the wall kernel
   std::size_t contacts = 0;
   std::vector<double> share_kinetic;  // kinetic energy of each share's bodies after the kick
+  /// Each share's part of next_drift_bound: the largest |v + F dt/2m|² after the kick and
+  /// the largest (|J| dt + |S|)/m of its sub-stepped bodies.
+  struct alignas(64) ShareBound {
+    double drift_v2 = 0.0, impulse_step = 0.0;
+  };
+  std::vector<ShareBound> share_bound;
   TeamTuner tuner;
   /// Threads for this step's parallel loops (≤ threads; the shares stay `threads`).
   int team_size(int threads) { return tuner.size(threads); }
-  /// Thread t's mark: the force pass whose contacts it has finished writing to tf[t], tt[t].
-  struct alignas(64) DoneMark {
-    std::atomic<int> pass{0};  ///< the force pass number, modulo 2³²
-  };
-  std::unique_ptr<DoneMark[]> contacts_done;
+  /// Share t's marks: the force pass whose contacts it has finished writing to tf[t], tt[t],
+  /// and (a drift in the force pass) whose drift of its bodies it has finished.
+  std::unique_ptr<DoneMark[]> contacts_done, drift_done;
   int contacts_done_size = 0;
   int force_pass = 0;
   /// The contact loop's shares: thread t evaluates the pairs and walls of elements
@@ -237,6 +250,10 @@ struct Simulation::Impl {
     long build = -1;  // stats.neighbour_builds it was made for
     std::vector<int> first, written_end;
     std::vector<int> drift_first;  // bodies: the drift's shares (see drift_share)
+    /// Per share: its rows before own_end[t] list no partner of a later share (so a
+    /// drift in the force pass evaluates them before the later shares have drifted); made
+    /// on demand (own_rows()), as it is not saved in checkpoints.
+    std::vector<int> own_end;
   };
   static constexpr long kContactWork = 8, kSphereWork = 4, kClumpWork = 16, kWallWork = 12;
   Partition part;
@@ -281,6 +298,17 @@ struct Simulation::Impl {
   /// t + dt, then the element records for the force loop). Throws if a body's state is no
   /// longer finite.
   void kick_and_drift();
+  void drift_bodies(int blo, int bhi, bool track, double& disp2, long& bad);
+  /// After a drift: max_disp2, and a non-finite state is an error (at: the time it was
+  /// drifted to).
+  void finish_drift(double disp2, long bad, double at);
+  /// Whether the next step can drift inside the force pass (compute_forces' `drift`):
+  /// nothing can happen between the drift and the forces — no body leaves the domain, no
+  /// factory acts, no neighbour list or share is remade — which the last final kick's bound
+  /// on the coming drift (next_drift_bound) shows beforehand. The step's result is the same
+  /// either way, bit for bit.
+  bool drift_in_force_pass() const;
+  bool walls_moved_since_build(double at) const;
   /// Sphere bodies [lo, hi) of one run (their elements are consecutive too).
   SphereRun sphere_run(int lo, int hi, bool track);
   /// The other accelerations a sub-stepped normal contact sees (its elements' bodies' over
@@ -302,8 +330,9 @@ struct Simulation::Impl {
     }
     void impulse(int k, const Eigen::Vector3d& J, const Eigen::Vector3d& P) { impulses->push_back({k, J, P}); }
   };
+  /// Appends to `out`.
   void collect_pairs(int begin, int end, std::vector<PairRef>& out) const;
-  void pair_contacts(const std::vector<PairRef>& pairs, Sink& sink, PairBatch& pb, const PairLaw* uniform);
+  void pair_contacts(const PairRef* pairs, std::size_t np, Sink& sink, PairBatch& pb, const PairLaw* uniform);
 
   /// Wall contacts waiting for the wall kernel (see hertz_mindlin_wall_batch): lanes of
   /// element i, the wall's unit normal towards it, the centre's distance to the wall, the
@@ -336,7 +365,10 @@ struct Simulation::Impl {
   void partition_contacts(int threads);
   std::array<int, 2> body_share(int tid, int nth) const;
   std::array<int, 2> drift_share(int tid, int nth) const;
-  void compute_forces(bool predicted = false, double kick = 0.0);
+  void own_rows();
+  /// `drift`: the step's first half kick and drift first, each share's bodies by its own
+  /// thread (drift_in_force_pass()).
+  void compute_forces(bool predicted = false, double kick = 0.0, bool drift = false);
   /// Share tid's bodies [blo, bhi): the previous pass's impulses cleared, then the
   /// sub-stepped contacts of shares 0…tid (the only ones that write to them) added in share
   /// order into b.impulse and b.shift; the bodies into t_impulse_bodies[tid].
@@ -345,6 +377,9 @@ struct Simulation::Impl {
   // ---- factories (factories.cpp) -----------------------------------------------------
   void run_factories();
   double next_body_mass(std::size_t f) const;
+  /// Whether run_factories() would leave factory f as it is at time `at` and step `step`
+  /// (not due, or done; false when unsure).
+  bool factory_idle(std::size_t f, double at, long step) const;
 
   // ---- small helpers the hot loops inline --------------------------------------------
 
@@ -374,15 +409,6 @@ struct Simulation::Impl {
     for (auto it = std::lower_bound(general_bodies.begin(), general_bodies.end(), blo);
          it != general_bodies.end() && *it < bhi; ++it)
       general(*it);
-  }
-
-  /// Waits until `mark` (another thread's) holds `pass`: a short spin, then a futex sleep (std::atomic::wait): a waiting thread gives its core
-  /// back to a preempted partner instead of yielding in a loop on it.
-  static void wait_for_mark(const std::atomic<int>& mark, int pass) {
-    for (int spin = 0; spin < 256; ++spin)
-      if (mark.load(std::memory_order_acquire) == pass) return;
-    for (int seen = mark.load(std::memory_order_acquire); seen != pass; seen = mark.load(std::memory_order_acquire))
-      mark.wait(seen, std::memory_order_acquire);
   }
 
   /// The one thread that wrote elements [k0, k1) if no other wrote any of them, else −1.

@@ -59,6 +59,15 @@ double Simulation::Impl::next_body_mass(std::size_t f) const {
   return sc.materials.material(fd.material).density * sc.shapes[fd.shape].volume * s * s * s;
 }
 
+bool Simulation::Impl::factory_idle(std::size_t f, double at, long step) const {
+  const Factory& fd = sc.factories[f];
+  const FactoryState& st = factories[f];
+  if (at < fd.start || step < st.next_attempt_step) return true;
+  if (st.next_scale <= 0) return false;  // run_factories would draw the next size
+  if (fd.count_mode()) return fd.count - st.inserted <= 0;
+  return st.mass + next_body_mass(f) > fd.total_mass * (1 + 1e-9);  // as run_factories' test
+}
+
 void Simulation::Impl::run_factories() {
   const long attempt_every = std::max(1L, static_cast<long>(std::lround(2e-3 / dt)));
   for (std::size_t f = 0; f < sc.factories.size(); ++f) {

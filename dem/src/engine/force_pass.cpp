@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "engine_state.hpp"
 #include "pb/core/error.hpp"
@@ -52,10 +53,11 @@ void Simulation::Impl::gather_impulses(int tid, int blo, int bhi) {
     }
 }
 
-/// `predicted`: the element records are already current (kick_and_drift made them).
-/// `kick` > 0: also the final half kick by `kick` of every body, in the same pass as its
-/// force sum (the forces are still in cache), with the kinetic energy into kinetic_now.
-void Simulation::Impl::compute_forces(bool predicted, double kick) {
+/// `predicted`: the element records are already current (kick_and_drift made them, or the
+/// drift here will). `kick` > 0: also the final half kick by `kick` of every body, in the
+/// same pass as its force sum (the forces are still in cache), with the kinetic energy into
+/// kinetic_now and, for plain spheres, the bounds on the next drift.
+void Simulation::Impl::compute_forces(bool predicted, double kick, bool drift) {
   if (!predicted || derived_stale) refresh_all_records();
   update_wall_motion();
   // `threads` shares of the contacts, fixed by the configured thread count (their sums'
@@ -70,6 +72,7 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
   t_impulse_bodies.resize(threads);
   pair_refs.resize(threads);
   share_kinetic.assign(threads, 0.0);
+  share_bound.assign(threads, ShareBound{});
   while (static_cast<int>(batches.size()) < threads) batches.push_back(std::make_unique<PairBatch>());
   while (static_cast<int>(wall_batches.size()) < threads) wall_batches.push_back(std::make_unique<PairBatch>());
   const int ne = static_cast<int>(e.size());
@@ -77,14 +80,30 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
   const PairLaw* uniform = single_material >= 0 ? &sc.materials.law(single_material, single_material) : nullptr;
   if (contacts_done_size < threads) {
     contacts_done = std::make_unique<DoneMark[]>(threads);
+    drift_done = std::make_unique<DoneMark[]>(threads);
     contacts_done_size = threads;
   }
+  const bool track = nl.ref_x.size() == e.size();
+  double disp2 = 0.0;
+  long bad = -1;
   const int pass = force_pass = static_cast<int>(static_cast<unsigned>(force_pass) + 1u);  // wraps, never UB
   std::size_t n_contacts = 0;
   double worst = 0.0;
-#pragma omp parallel num_threads(team) reduction(+ : n_contacts) reduction(max : worst) if (parallel)
-  for (int tid = omp_get_thread_num(); tid < threads; tid += omp_get_num_threads()) {  // share tid, in order
+#pragma omp parallel num_threads(team) reduction(+ : n_contacts) reduction(max : worst, disp2, bad) if (parallel)
+  {
+  const int me = omp_get_thread_num(), team_now = omp_get_num_threads();
+  // A drift here: each share's bodies by the thread that evaluates its contacts, all of a
+  // thread's shares first (so that a team smaller than `threads` waits for no share it
+  // has yet to take).
+  if (drift)
+    for (int tid = me; tid < threads; tid += team_now) {
+      const auto [blo, bhi] = body_share(tid, threads);
+      drift_bodies(blo, bhi, track, disp2, bad);
+      drift_done[tid].publish(pass);
+    }
+  for (int tid = me; tid < threads; tid += team_now) {  // share tid, in order
     double kinetic = 0.0;
+    ShareBound& bound = share_bound[tid];
     const int begin = part.first[tid], end = part.first[tid + 1];
     for (auto* buf : {&tf, &tt}) {
       auto& mine = (*buf)[tid];
@@ -97,12 +116,26 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
     std::vector<MeshTouch> touches;
     std::vector<MeshContactMemory> memory;
     auto& pairs = pair_refs[tid];
-    collect_pairs(begin, end, pairs);
-    pair_contacts(pairs, sink, *batches[tid], uniform);
+    pairs.clear();
+    if (drift) {
+      // The rows whose partners are all this share's own first, in whole batches; then,
+      // once the later shares they reach have drifted, the rest: the same batches as in
+      // one pass.
+      const int own = part.own_end[tid];
+      collect_pairs(begin, own, pairs);
+      const std::size_t ready = pairs.size() / PairBatch::kSize * PairBatch::kSize;
+      pair_contacts(pairs.data(), ready, sink, *batches[tid], uniform);
+      for (int th = tid + 1; th < threads && part.first[th] < part.written_end[tid]; ++th)
+        drift_done[th].wait_for(pass);
+      collect_pairs(own, end, pairs);
+      pair_contacts(pairs.data() + ready, pairs.size() - ready, sink, *batches[tid], uniform);
+    } else {
+      collect_pairs(begin, end, pairs);
+      pair_contacts(pairs.data(), pairs.size(), sink, *batches[tid], uniform);
+    }
     plane_contacts(begin, end, sink, *wall_batches[tid]);
     mesh_contacts(begin, end, sink, *wall_batches[tid], touches, memory);
-    contacts_done[tid].pass.store(pass, std::memory_order_release);
-    contacts_done[tid].pass.notify_all();
+    contacts_done[tid].publish(pass);
     n_contacts += sink.contacts;
     worst = std::max(worst, sink.worst);
     // Per body, in a fixed order over threads: gravity + Σ element forces, and the
@@ -127,7 +160,11 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
             b.torque[ib] = thread_sum(tt, k);
           }
         }
-        if (kick > 0.0) kinetic += kick_spheres(sphere_run(c0, c1, false), kick, &b.mass[c0]);
+        if (kick > 0.0) {
+          const KickResult r = kick_spheres(sphere_run(c0, c1, false), kick, &b.mass[c0]);
+          kinetic += r.kinetic;
+          bound.drift_v2 = std::max(bound.drift_v2, r.max_drift_v2);
+        }
       }
     };
     auto sum_general = [&](int ib) {
@@ -154,11 +191,17 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
     const int bmid = static_cast<int>(
         std::lower_bound(body_first.begin() + blo, body_first.begin() + bhi, shared) - body_first.begin());
     for_each_body(bmid, bhi, sum_spheres, sum_general);
-    for (int th = 0; th < tid; ++th) wait_for_mark(contacts_done[th].pass, pass);
+    for (int th = 0; th < tid; ++th) contacts_done[th].wait_for(pass);
     for_each_body(blo, bmid, sum_spheres, sum_general);
     gather_impulses(tid, blo, bhi);
+    for (int ib : t_impulse_bodies[tid].v) {
+      const double step = (b.impulse[ib].norm() * dt + b.shift[ib].norm()) * inv_mass[ib];
+      bound.impulse_step = std::max(bound.impulse_step, std::isfinite(step) ? step : HUGE_VAL);
+    }
     share_kinetic[tid] = kinetic;
   }
+  }
+  if (drift) finish_drift(disp2, bad, t);
   contacts = n_contacts;
   impulse_bodies.clear();
   for (int th = 0; th < threads; ++th)
@@ -166,6 +209,13 @@ void Simulation::Impl::compute_forces(bool predicted, double kick) {
   if (kick > 0.0) {
     kinetic_now = 0.0;
     for (double k : share_kinetic) kinetic_now += k;  // in share order, whatever the team
+  }
+  next_drift_bound = HUGE_VAL;
+  if (kick > 0.0 && general_bodies.empty()) {  // |Δx| ≤ |v + F dt/2m| dt + (|J| dt + |S|)/m
+    double v2 = 0.0, step = 0.0;
+    for (const ShareBound& s : share_bound) v2 = std::max(v2, s.drift_v2), step = std::max(step, s.impulse_step);
+    next_drift_bound = std::sqrt(v2) * dt + step;
+    if (!std::isfinite(next_drift_bound)) next_drift_bound = HUGE_VAL;
   }
   if (worst > sc.max_overlap)
     throw Error(fmt::format("dem: blow-up at t = {:.6g} s: an overlap reached {:.0f} % of a sphere radius "

@@ -79,8 +79,54 @@ void Simulation::Impl::refresh_all_records() {
   for (int i = 0; i < static_cast<int>(b.size()); ++i) refresh_records(i);
 }
 
-/// First half kick and drift in one pass over the bodies (x, q and element positions at
-/// t + dt, then the element records for the force loop). Throws if a body's state is no
+/// First half kick and drift of bodies [blo, bhi) (x, q and element positions at t + dt,
+/// then their elements' records for the force loop); the largest squared element
+/// displacement since the build into disp2 (with `track`), the last body whose state is no
+/// longer finite into bad.
+void Simulation::Impl::drift_bodies(int blo, int bhi, bool track, double& disp2, long& bad) {
+  // Runs of plain spheres: the vectorised integrator; clumps (and any other body): the
+  // midpoint rule for the orientation, Euler's equations through ω = R I⁻¹ Rᵀ L. Which
+  // thread drifts a body does not change its result.
+  // The sub-stepped contacts' whole step first (v += J/m, x += S/m: the drift then moves
+  // them on from there).
+  for (int i : impulse_bodies)
+    if (blo <= i && i < bhi) b.v[i] += b.impulse[i] * inv_mass[i], b.x[i] += b.shift[i] * inv_mass[i];
+  for_each_body(
+      blo, bhi,
+      [&](int lo, int hi) {
+        const DriftResult r = kick_drift_spheres(sphere_run(lo, hi, track), dt);
+        disp2 = std::max(disp2, r.max_disp2);
+        if (r.first_bad >= 0) bad = std::max(bad, static_cast<long>(lo + r.first_bad));
+      },
+      [&](int i) {
+        kick_body(i, 0.5 * dt);
+        b.x[i] += b.v[i] * dt;
+        if (!b.x[i].allFinite() || !b.v[i].allFinite()) bad = std::max(bad, static_cast<long>(i));
+        const int first = body_first[i];
+        // Midpoint rule: orientation at t + dt/2 gives ω for the full rotation.
+        const Eigen::Quaterniond q_half = (rotation_quaternion(b.omega[i] * (0.5 * dt)) * b.q[i]).normalized();
+        const Eigen::Vector3d w_half = omega_of(i, q_half);
+        b.q[i] = (rotation_quaternion(w_half * dt) * b.q[i]).normalized();
+        const Eigen::Matrix3d R = b.q[i].toRotationMatrix();  // once for ω, the elements and the records
+        b.omega[i] = omega_of(i, R, b.L[i]);
+        const auto& s = sc.shapes[b.shape[i]];
+        for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k)
+          e.x[first + k] = b.x[i] + R * (s.spheres[k].centre * b.scale[i]);
+        if (track)
+          for (int k = first, last = body_end(i); k < last; ++k) disp2 = std::max(disp2, (e.x[k] - nl.ref_x[k]).squaredNorm());
+        refresh_records(i, &R);
+      });
+}
+
+void Simulation::Impl::finish_drift(double disp2, long bad, double at) {
+  max_disp2 = nl.ref_x.size() == e.size() ? disp2 : HUGE_VAL;
+  if (bad >= 0)
+    throw Error(fmt::format("dem: blow-up at t = {:.6g} s: body {} has a non-finite position or velocity; "
+                            "the time step {:.3g} s is probably too large for the stiffness",
+                            at, b.id[bad], dt));
+}
+
+/// First half kick and drift in one pass over the bodies. Throws if a body's state is no
 /// longer finite.
 void Simulation::Impl::kick_and_drift() {
   if (derived_stale) refresh_body_constants();
@@ -92,45 +138,10 @@ void Simulation::Impl::kick_and_drift() {
   const int threads = parallel ? omp_get_max_threads() : 1, team = parallel ? team_size(threads) : 1;
 #pragma omp parallel num_threads(team) reduction(max : bad, disp2) if (parallel)
   for (int tid = omp_get_thread_num(); tid < threads; tid += omp_get_num_threads()) {
-    // Runs of plain spheres: the vectorised integrator; clumps (and any other body): the
-    // midpoint rule for the orientation, Euler's equations through ω = R I⁻¹ Rᵀ L. Which
-    // thread drifts a body does not change its result.
     const auto [blo, bhi] = drift_share(tid, threads);
-    // The sub-stepped contacts' whole step first (v += J/m, x += S/m: the drift then moves
-    // them on from there).
-    for (int i : impulse_bodies)
-      if (blo <= i && i < bhi) b.v[i] += b.impulse[i] * inv_mass[i], b.x[i] += b.shift[i] * inv_mass[i];
-    for_each_body(
-        blo, bhi,
-        [&](int lo, int hi) {
-          const DriftResult r = kick_drift_spheres(sphere_run(lo, hi, track), dt);
-          disp2 = std::max(disp2, r.max_disp2);
-          if (r.first_bad >= 0) bad = std::max(bad, static_cast<long>(lo + r.first_bad));
-        },
-        [&](int i) {
-          kick_body(i, 0.5 * dt);
-          b.x[i] += b.v[i] * dt;
-          if (!b.x[i].allFinite() || !b.v[i].allFinite()) bad = std::max(bad, static_cast<long>(i));
-          const int first = body_first[i];
-          // Midpoint rule: orientation at t + dt/2 gives ω for the full rotation.
-          const Eigen::Quaterniond q_half = (rotation_quaternion(b.omega[i] * (0.5 * dt)) * b.q[i]).normalized();
-          const Eigen::Vector3d w_half = omega_of(i, q_half);
-          b.q[i] = (rotation_quaternion(w_half * dt) * b.q[i]).normalized();
-          const Eigen::Matrix3d R = b.q[i].toRotationMatrix();  // once for ω, the elements and the records
-          b.omega[i] = omega_of(i, R, b.L[i]);
-          const auto& s = sc.shapes[b.shape[i]];
-          for (int k = 0; k < static_cast<int>(s.spheres.size()); ++k)
-            e.x[first + k] = b.x[i] + R * (s.spheres[k].centre * b.scale[i]);
-          if (track)
-            for (int k = first, last = body_end(i); k < last; ++k) disp2 = std::max(disp2, (e.x[k] - nl.ref_x[k]).squaredNorm());
-          refresh_records(i, &R);
-        });
+    drift_bodies(blo, bhi, track, disp2, bad);
   }
-  max_disp2 = track ? disp2 : HUGE_VAL;
-  if (bad >= 0)
-    throw Error(fmt::format("dem: blow-up at t = {:.6g} s: body {} has a non-finite position or velocity; "
-                            "the time step {:.3g} s is probably too large for the stiffness",
-                            t + dt, b.id[bad], dt));
+  finish_drift(disp2, bad, t + dt);
 }
 
 /// Sphere bodies [lo, hi) of one run (their elements are consecutive too).

@@ -5,10 +5,11 @@
 namespace pb::dem {
 
 /// Listed pairs of elements [begin, end) that touch or carry a history in use (pass 1 of
-/// the contact loop): a branch-free filter, so that the evaluation loop that follows is not
+/// the contact loop), appended to `out`: a branch-free filter, so that the evaluation loop that follows is not
 /// broken by a mispredicted branch for every listed pair that is apart.
 void Simulation::Impl::collect_pairs(int begin, int end, std::vector<PairRef>& out) const {
-  out.resize(nl.offset[end] - nl.offset[begin]);
+  std::size_t n = out.size();
+  out.resize(n + (nl.offset[end] - nl.offset[begin]));
   // Raw pointers: the compiler may then keep them in registers (a byte store could alias
   // a vector's own pointers, so operator[] reloads them).
   const ElementPos* __restrict x = xr.data();
@@ -16,7 +17,6 @@ void Simulation::Impl::collect_pairs(int begin, int end, std::vector<PairRef>& o
   const int* __restrict partner = nl.j.data();
   const std::uint8_t* __restrict active = nl.active.data();
   PairRef* __restrict o = out.data();
-  std::size_t n = 0;
   for (int i = begin; i < end; ++i) {
     const ElementPos pi = x[i];
     for (int k = offset[i], stop = offset[i + 1]; k < stop; ++k) {
@@ -34,7 +34,8 @@ void Simulation::Impl::collect_pairs(int begin, int end, std::vector<PairRef>& o
 /// radius) is found here, as the gather reads its history; the results added to the sums
 /// in the pairs' order. `uniform`: the one law of every pair when all bodies are of one
 /// material (no per-lane law).
-void Simulation::Impl::pair_contacts(const std::vector<PairRef>& pairs, Sink& sink, PairBatch& pb, const PairLaw* uniform) {
+void Simulation::Impl::pair_contacts(const PairRef* pairs, std::size_t np, Sink& sink, PairBatch& pb,
+                                     const PairLaw* uniform) {
   const ElementPos* __restrict x = xr.data();
   const ElementKin* __restrict ek = kin.data();
   const int* __restrict partner = nl.j.data();
@@ -46,7 +47,6 @@ void Simulation::Impl::pair_contacts(const std::vector<PairRef>& pairs, Sink& si
   else if (pb.uniform_law != uniform) pb.fill_law(*uniform);
   pb.acc = body_accelerations();
   const bool arms = !general_bodies.empty();  // some elements belong to clumps
-  const std::size_t np = pairs.size();
   for (std::size_t start = 0; start < np;) {
     int n = 0;
     bool cohesive = false;

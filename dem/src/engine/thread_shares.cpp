@@ -46,6 +46,21 @@ void Simulation::Impl::partition_contacts(int threads) {
   }
   part.threads = threads;
   part.build = stats.neighbour_builds;
+  own_rows();
+}
+
+void Simulation::Impl::own_rows() {
+  part.own_end.assign(part.threads, 0);
+  for (int t = 0; t < part.threads; ++t) {
+    const int lo = part.first[t], hi = part.first[t + 1];
+    int own = hi;
+    for (int i = lo; i < hi; ++i)
+      if (nl.offset[i + 1] > nl.offset[i] && nl.j[nl.offset[i + 1] - 1] >= hi) {  // rows are sorted
+        own = i;
+        break;
+      }
+    part.own_end[t] = own;
+  }
 }
 
 /// Bodies [lo, hi) whose forces thread tid in a team of nth sums (and kicks): those of its

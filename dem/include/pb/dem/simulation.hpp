@@ -100,6 +100,13 @@ class Simulation {
   /// Threads that compute the configured thread count's shares (0: as many as make the
   /// steps fastest, probed every few hundred steps; the result is the same bit for bit).
   void set_threads_in_use(int n);
+  /// Whether a step may run its drift inside the force pass's threads, each share's bodies
+  /// by the thread that then evaluates their contacts (plain spheres, on the steps where
+  /// nothing can happen between the two: no insertion, loss or neighbour build). Default
+  /// on; the result is the same either way, bit for bit (off: for comparisons).
+  void set_drift_in_force_pass(bool allowed);
+  /// Steps since construction (or the last load) that ran their drift in the force pass.
+  long steps_drifted_in_force_pass() const;
 
   /// Complete state for a bit-for-bit resume, written atomically, with a checksum, the
   /// fingerprint of the scenario and the thread count.
