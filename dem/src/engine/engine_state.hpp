@@ -252,7 +252,7 @@ struct Simulation::Impl {
     std::vector<int> drift_first;  // bodies: the drift's shares (see drift_share)
     /// Per share: its rows before own_end[t] list no partner of a later share (so a
     /// drift in the force pass evaluates them before the later shares have drifted); made
-    /// on demand (own_rows()), as it is not saved in checkpoints.
+    /// by own_rows() with the shares and after a load (it is not saved in checkpoints).
     std::vector<int> own_end;
   };
   static constexpr long kContactWork = 8, kSphereWork = 4, kClumpWork = 16, kWallWork = 12;
