@@ -176,12 +176,9 @@ int bench_whole_pour(const PourArgs& a) {
     for (double gamma : pour_gammas(a)) {
       omp_set_num_threads(th);
       dem::Simulation sim(a.with_normal(whole_pour_scenario(bodies, clumps, gamma)));
-      double element_steps = 0.0;
       const auto t0 = std::chrono::steady_clock::now();
-      for (long k = 0; k < a.steps; ++k) {
-        sim.step();
-        element_steps += static_cast<double>(sim.elements().size());
-      }
+      for (long k = 0; k < a.steps; ++k) sim.step();
+      const double element_steps = sim.stats().element_steps;
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (base == 0.0) base = wall;
       if (gamma == 0.0) hertz_wall = wall;

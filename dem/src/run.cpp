@@ -21,12 +21,11 @@ using Clock = std::chrono::steady_clock;
 
 void write_summary(const std::filesystem::path& dir, const Simulation& sim) {
   const auto& st = sim.stats();
-  const double sphere_steps = static_cast<double>(sim.elements().size()) * st.steps;
   nlohmann::json j = {{"time", sim.time()},
                       {"steps", st.steps},
                       {"dt", sim.dt()},
                       {"wall_seconds", st.wall_seconds},
-                      {"sphere_steps_per_s", st.wall_seconds > 0 ? sphere_steps / st.wall_seconds : 0.0},
+                      {"sphere_steps_per_s", st.sphere_steps_per_s()},
                       {"particles", sim.bodies().size()},
                       {"spheres", sim.elements().size()},
                       {"inserted", st.inserted},

@@ -328,6 +328,7 @@ void Simulation::Impl::step() {
     compute_forces(/*predicted=*/!bodies_changed, /*kick=*/0.5 * dt);  // and the final half kick
   }
   ++stats.steps;
+  stats.element_steps += static_cast<double>(e.size());
   if (tuner.fewer()) ++stats.steps_on_fewer_threads;
   check_energy_surge();
 }

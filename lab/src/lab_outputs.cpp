@@ -23,7 +23,8 @@ RunSummary run_summary(const Simulation& sim) {
   r.steps = st.steps;
   r.dt = sim.dt();
   r.wall_seconds = st.wall_seconds;
-  r.sphere_steps_per_s = st.wall_seconds > 0 ? sim.elements().size() * double(st.steps) / st.wall_seconds : 0.0;
+  r.sphere_steps_per_s = st.sphere_steps_per_s();
+  r.neighbour_builds = st.neighbour_builds;
   r.particles = sim.bodies().size();
   r.spheres = sim.elements().size();
   r.inserted = st.inserted;
@@ -38,6 +39,7 @@ nlohmann::json to_json(const RunSummary& r) {
           {"dt", r.dt},
           {"wall_seconds", r.wall_seconds},
           {"sphere_steps_per_s", r.sphere_steps_per_s},
+          {"neighbour_builds", r.neighbour_builds},
           {"particles", r.particles},
           {"spheres", r.spheres},
           {"inserted", r.inserted},

@@ -76,6 +76,12 @@ double fed_fraction(const Simulation& sim) {
   return want > 0 ? std::min(1.0, have / want) : 1.0;
 }
 
+/// Wall time to advance `steps` steps at `rate` sphere-steps/s while the bed grows
+/// linearly from n0 to n1 spheres.
+double wall_for_steps(double steps, double n0, double n1, double rate) {
+  return rate > 0 ? std::max(0.0, steps) * 0.5 * (n0 + n1) / rate : std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
 
 std::function<void(const Progress&)> progress_printer() {
@@ -90,7 +96,7 @@ std::function<void(const Progress&)> progress_printer() {
     } else {
       state = fmt::format("rms speed {:.3g} m/s", p.rms_speed);
     }
-    log::info("{}: t = {:.3f} s (max {:.3g}), {}, {} particles, {:.3g} sphere-steps/s, ETA ≤ {:.0f} s", p.label, p.time,
+    log::info("{}: t = {:.3f} s (max {:.3g}), {}, {} particles, {:.3g} sphere-steps/s, ETA ≤ ~{:.0f} s", p.label, p.time,
               p.max_time, state, p.particles, p.sphere_steps_per_s, p.eta_seconds);
   };
 }
@@ -101,7 +107,7 @@ bool run_checked(Simulation& sim, double check_dt, double max_time, const RunCon
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   auto last = start;
-  const long steps0 = sim.stats().steps;
+  double work_at_last = sim.stats().element_steps;
   const double t0 = sim.time(), fed0 = fed_fraction(sim);
   auto next_on_grid = [&](double every) { return dem::next_grid_index(sim.time(), sim.dt(), every) * every; };
   double next_check = next_on_grid(check_dt);
@@ -127,9 +133,9 @@ bool run_checked(Simulation& sim, double check_dt, double max_time, const RunCon
     if (done) return true;
     if (rc.progress) {
       const auto now = Clock::now();
-      if (std::chrono::duration<double>(now - last).count() >= rc.progress_every) {
+      const double window = std::chrono::duration<double>(now - last).count();
+      if (window >= rc.progress_every) {
         last = now;
-        const double wall = std::chrono::duration<double>(now - start).count();
         Progress p;
         p.label = label;
         p.time = sim.time();
@@ -137,9 +143,23 @@ bool run_checked(Simulation& sim, double check_dt, double max_time, const RunCon
         p.fed = fed_fraction(sim);
         p.particles = sim.bodies().size();
         p.rms_speed = rms_speed(sim);
-        p.sphere_steps_per_s = (sim.stats().steps - steps0) / wall * sim.elements().size();
-        p.eta_seconds = sim.time() > t0 ? wall * (max_time - sim.time()) / (sim.time() - t0) : 0.0;
-        if (p.fed < 1 && p.fed > fed0) p.feed_eta_seconds = wall * (1 - p.fed) / (p.fed - fed0);
+        p.sphere_steps_per_s = (sim.stats().element_steps - work_at_last) / window;
+        work_at_last = sim.stats().element_steps;
+        // A growing bed slows as it fills: the feed's end in simulated time (its mass rate so
+        // far), the spheres then (those in now over the fraction fed), the steps to each.
+        const double t = sim.time(), n_now = static_cast<double>(sim.elements().size());
+        const bool feeding = p.fed < 1 && p.fed > fed0;
+        const double t_fed = feeding ? t + (1 - p.fed) * (t - t0) / (p.fed - fed0) : t;
+        const double n_fed = feeding ? n_now / p.fed : n_now;
+        const double rate = p.sphere_steps_per_s;
+        if (feeding) p.feed_eta_seconds = wall_for_steps((t_fed - t) / sim.dt(), n_now, n_fed, rate);
+        if (t_fed < max_time) {
+          p.eta_seconds = (feeding ? p.feed_eta_seconds : 0.0) +
+                          wall_for_steps((max_time - t_fed) / sim.dt(), n_fed, n_fed, rate);
+        } else {  // the run ends while feeding, with the bed part of the way to n_fed
+          const double n_end = n_now + (n_fed - n_now) * (max_time - t) / (t_fed - t);
+          p.eta_seconds = wall_for_steps((max_time - t) / sim.dt(), n_now, n_end, rate);
+        }
         if (settle) {
           p.settle_speed = settle->spec.speed;
           p.settle_need = settle->spec.time;

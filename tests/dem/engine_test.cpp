@@ -112,6 +112,27 @@ TEST(Engine, MassRateFactoryInsertsAtTheRequestedRate) {
   EXPECT_EQ(sim.stats().inserted, 30);
 }
 
+// The throughput of a pour is the spheres advanced per step summed over its steps, not the
+// final count times the steps (which overstates a growing bed's rate by its growth).
+TEST(Engine, TheWorkCountFollowsAGrowingBed) {
+  Scenario s = pour();
+  s.factories.resize(1);
+  s.factories[0].count = 0;
+  const double body_mass = 2500 * s.shapes[0].volume;
+  s.factories[0].mass_rate = 100 * body_mass;
+  s.factories[0].total_mass = 30 * body_mass;
+  Simulation sim(std::move(s));
+  double spheres_stepped = 0.0;
+  while (sim.time() < 0.2) {
+    sim.step();
+    spheres_stepped += static_cast<double>(sim.elements().size());
+  }
+  EXPECT_DOUBLE_EQ(sim.stats().element_steps, spheres_stepped);
+  EXPECT_LT(sim.stats().element_steps, 0.75 * sim.stats().steps * static_cast<double>(sim.elements().size()));
+  EXPECT_GT(sim.stats().element_steps, 0.25 * sim.stats().steps * static_cast<double>(sim.elements().size()));
+  EXPECT_DOUBLE_EQ(sim.stats().sphere_steps_per_s(), sim.stats().element_steps / sim.stats().wall_seconds);
+}
+
 TEST(Engine, BodiesLeavingTheDomainAreCounted) {
   Interaction in;
   Scenario s = base_scenario(in);

@@ -22,7 +22,7 @@ namespace pb::dem {
 
 namespace {
 
-constexpr char kMagic[8] = {'P', 'B', 'D', 'E', 'M', 'C', 'K', '8'};
+constexpr char kMagic[8] = {'P', 'B', 'D', 'E', 'M', 'C', 'K', '9'};
 
 /// The fixed part after the magic: what the payload must hash to, and whose it is.
 struct Header {

@@ -47,6 +47,9 @@ struct RunStats {
   long neighbour_builds = 0;
   double wall_seconds = 0.0;
   long steps_on_fewer_threads = 0;  ///< steps computed by fewer threads than configured (a shared machine)
+  double element_steps = 0.0;  ///< Σ over the steps of the element count: the work of a bed that grows or shrinks
+  /// Spheres (clump elements) advanced per second of wall time, over the whole run.
+  double sphere_steps_per_s() const { return wall_seconds > 0 ? element_steps / wall_seconds : 0.0; }
 };
 
 class Simulation {

@@ -18,7 +18,7 @@ using Feed = std::vector<dem::Factory>;
 /// What the engine did: steps, time step, wall time, throughput, particles.
 struct RunSummary {
   double time = 0, dt = 0, wall_seconds = 0, sphere_steps_per_s = 0;
-  long steps = 0, inserted = 0, lost = 0;
+  long steps = 0, inserted = 0, lost = 0, neighbour_builds = 0;
   std::size_t particles = 0, spheres = 0;
   int threads = 1;
 };

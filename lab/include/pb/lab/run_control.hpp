@@ -21,9 +21,12 @@ struct Progress {
   double fed = 1;              ///< fraction of the factories' mass or count inserted (1: none)
   std::size_t particles = 0;
   double rms_speed = 0;        ///< [m/s]
-  double sphere_steps_per_s = 0;
-  double eta_seconds = 0;      ///< wall time to max_time at the current rate (an upper bound)
-  /// While feeding: wall time to the end of the feed at the current feed rate (NaN: unknown).
+  double sphere_steps_per_s = 0;  ///< over the last report interval
+  /// Wall time to max_time at the current rate per sphere, the bed growing to its full feed
+  /// (the run may settle sooner).
+  double eta_seconds = 0;
+  /// While feeding: wall time to the end of the feed at the simulated feed rate so far and the
+  /// current rate per sphere (NaN: unknown).
   double feed_eta_seconds = std::numeric_limits<double>::quiet_NaN();
   /// Tests that wait for the bed to settle: the rms speed it must stay below, for how long,
   /// and how long it has so far (settle_need 0: the test does not settle).
