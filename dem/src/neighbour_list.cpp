@@ -7,6 +7,9 @@
 namespace pb::dem {
 namespace {
 
+/// The most cells the grid may have per element before a sparse cloud gets bigger cells.
+constexpr long kCellsPerElement = 64;
+
 /// Sorts a short neighbour row (a few to a few tens of entries) by insertion.
 void sort_row(int* first, int* last) {
   if (last - first > 48) {
@@ -45,8 +48,11 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
   std::array<long, 3> dims{};
   for (;;) {
     for (int d = 0; d < 3; ++d) dims[d] = std::max(1L, static_cast<long>((hi[d] - lo[d]) / cell) + 1);
-    if (dims[0] * dims[1] * dims[2] <= 8L * n + 64) break;
-    cell *= 1.5;  // sparse cloud: bigger cells keep the grid small
+    // A sparse cloud gets bigger cells to keep the grid small, but only when far sparser than
+    // a heap under its funnel (a tenth of its bounding box full): cells 1.5× too big triple
+    // the candidates each dense element tests, which costs more than counting empty cells.
+    if (dims[0] * dims[1] * dims[2] <= kCellsPerElement * n + 64) break;
+    cell *= 1.5;
   }
   auto cell_of = [&](const Eigen::Vector3d& p, int d) {
     return std::min(dims[d] - 1, static_cast<long>((p[d] - lo[d]) / cell));
