@@ -354,6 +354,7 @@ struct HeapArgs {
   std::string config = "data/lab/heap_taed_scale2.yaml", out = "bench_heap_out", json;
   double scale = 0.0;     ///< > 0: overrides heap.scale (the same feed mass: 8× the clumps at 1 than at 2)
   double max_time = 0.0;  ///< > 0: overrides heap.max_time (a partial run: its rate, how far it got)
+  bool resume = false;    ///< continue from the output folder's checkpoint (hours-long full-size runs)
 };
 
 int bench_heap(const HeapArgs& a) {
@@ -362,6 +363,7 @@ int bench_heap(const HeapArgs& a) {
   lab::RunControl rc;
   rc.out_dir = a.out;
   rc.progress = lab::progress_printer();
+  rc.resume = a.resume;
   lab::ParameterSet params;
   if (a.scale > 0) params.set("heap.scale", a.scale);
   if (a.max_time > 0) params.set("heap.max_time", a.max_time);
@@ -369,15 +371,17 @@ int bench_heap(const HeapArgs& a) {
   const auto r = lab::run_lab(lab::load_lab_config(a.config, "heap"), params, rc);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const bool settled = r.value("settled", false);
-  fmt::print("heap {}{}: {} particles, {} spheres, {:.3f} s of process in {:.0f} s wall ({:.2f} h) on {} threads, "
+  const double run_wall = r["run"]["wall_seconds"].get<double>();  // all of the run's steps, resumed ones too
+  fmt::print("heap {}{}: {} particles, {} spheres, {:.3f} s of process in {:.0f} s wall ({:.2f} h{}) on {} threads, "
              "{:.3g} sphere-steps/s; angle of repose {:.1f}° (fit {:.1f}°), bulk density {:.0f} kg/m³{}\n",
              a.config, a.scale > 0 ? fmt::format(" at scale {}", a.scale) : "", r["run"]["particles"].get<long>(),
-             r["run"]["spheres"].get<long>(), r["run"]["time"].get<double>(), sec, sec / 3600,
+             r["run"]["spheres"].get<long>(), r["run"]["time"].get<double>(), a.resume ? run_wall : sec,
+             (a.resume ? run_wall : sec) / 3600, a.resume ? fmt::format("; {:.0f} s since this resume", sec) : "",
              r["run"]["threads"].get<int>(), r["run"]["sphere_steps_per_s"].get<double>(),
              r["angle_of_repose_deg"].get<double>(), r["angle_of_repose_fit_deg"].get<double>(),
              r["bulk_density"].get<double>(), settled ? "" : " (PARTIAL: stopped before the heap settled)");
   if (!a.json.empty()) {
-    nlohmann::json j = {{"config", a.config}, {"wall_seconds", sec}, {"settled", settled}, {"result", r},
+    nlohmann::json j = {{"config", a.config}, {"wall_seconds", a.resume ? run_wall : sec}, {"settled", settled}, {"result", r},
                         {"units", {{"wall_seconds", "s"}}}};
     write_file_atomic(a.json, j.dump(2) + "\n");
   }
@@ -452,6 +456,8 @@ void add_bench_command(CLI::App& app, Action& action) {
   heap->add_option("--max-time", h->max_time, "Stop after this much process time [s] (overrides heap.max_time): a "
                                               "partial run, reported as such with its rate")
       ->check(CLI::PositiveNumber);
+  heap->add_flag("--resume", h->resume, "Continue the run in the output folder from its checkpoint (written every "
+                                       "0.05 s of process), bit for bit; the wall time reported is the whole run's");
   heap->add_option("--json", h->json, "Write the timing and the result as JSON");
   heap->callback([&action, h] { action = [h] { return bench_heap(*h); }; });
 
