@@ -22,6 +22,7 @@ add_executable(pb_dem_tests
   dem/rotating_wall_test.cpp
   dem/scenario_physics_test.cpp
   dem/engine_test.cpp
+  dem/neighbour_list_test.cpp
   dem/checkpoint_test.cpp
   dem/size_distribution_test.cpp
   dem/wall_geometry_test.cpp
