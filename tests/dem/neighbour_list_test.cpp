@@ -21,6 +21,12 @@ struct Cloud {
   void add(const Eigen::Vector3d& p, double radius, int owner) {
     x.push_back(p), r.push_back(radius), body.push_back(owner);
   }
+  int next_body() const { return body.empty() ? 0 : body.back() + 1; }
+  /// n single-sphere bodies of radius `radius` at uniform random places in the box lo + [0, size].
+  void scatter(std::mt19937& rng, int n, const Eigen::Vector3d& lo, const Eigen::Vector3d& size, double radius) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int k = 0; k < n; ++k) add(lo + size.cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng))), radius, next_body());
+  }
 };
 
 std::vector<std::pair<int, int>> brute_force_pairs(const Cloud& c, double reach) {
@@ -54,19 +60,14 @@ void expect_exact_list(const Cloud& c, double reach, std::size_t at_least) {
 
 TEST(NeighbourList, AHeapUnderItsFunnelListsExactlyTheNearPairs) {
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   Cloud c;
   const double r = 0.35e-3;
-  int owner = 0;
   // A bed of two-sphere clumps 60 x 8 x 10 mm at about half packing ...
-  for (int n = 0; n < 3000; ++n, ++owner) {
-    const Eigen::Vector3d p(60e-3 * u(rng), 8e-3 * u(rng), 10e-3 * u(rng));
-    c.add(p, r, owner);
-    c.add(p + Eigen::Vector3d(0.4e-3, 0, 0), 0.8 * r, owner);
-  }
+  c.scatter(rng, 3000, {0, 0, 0}, {60e-3, 8e-3, 10e-3}, r);
+  for (int n = 0; n < 3000; ++n) c.add(c.x[n] + Eigen::Vector3d(0.4e-3, 0, 0), 0.8 * r, c.body[n]);
   // ... a falling column under the outlet and a few grains in the funnel 0.2 m up.
-  for (int n = 0; n < 200; ++n) c.add({30e-3 + 3e-3 * u(rng), 4e-3 + 2e-3 * u(rng), 10e-3 + 0.19 * u(rng)}, r, owner++);
-  for (int n = 0; n < 20; ++n) c.add({30e-3 + 5e-3 * u(rng), 4e-3 + 2e-3 * u(rng), 0.2 + 2e-3 * u(rng)}, r, owner++);
+  c.scatter(rng, 200, {30e-3, 4e-3, 10e-3}, {3e-3, 2e-3, 0.19}, r);
+  c.scatter(rng, 20, {30e-3, 4e-3, 0.2}, {5e-3, 2e-3, 2e-3}, r);
   expect_exact_list(c, 0.25 * r, 3000);
 }
 
@@ -74,15 +75,13 @@ TEST(NeighbourList, ACloudTooSparseForItsGridListsExactlyTheNearPairs) {
   // A loose cloud in a 0.1 m cube and touching pairs a metre away: cells of 2r + reach would
   // number ~10⁷, so the grid takes cells several times bigger, which the cloud's pairs cross.
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(0.0, 0.1);
   Cloud c;
   const double r = 2e-3;
-  int owner = 0;
-  for (int n = 0; n < 2000; ++n) c.add({u(rng), u(rng), u(rng)}, r, owner++);
+  c.scatter(rng, 2000, {0, 0, 0}, {0.1, 0.1, 0.1}, r);
   for (int n = 0; n < 4; ++n) {
     const Eigen::Vector3d p(1.0, n * 0.3, 1.0 - n * 0.2);
-    c.add(p, r, owner++);
-    c.add(p - Eigen::Vector3d(2 * r, 0, 0), r, owner++);
+    c.add(p, r, c.next_body());
+    c.add(p - Eigen::Vector3d(2 * r, 0, 0), r, c.next_body());
   }
   expect_exact_list(c, 0.25 * r, 300);
 }
