@@ -371,17 +371,17 @@ int bench_heap(const HeapArgs& a) {
   const auto r = lab::run_lab(lab::load_lab_config(a.config, "heap"), params, rc);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const bool settled = r.value("settled", false);
-  const double run_wall = r["run"]["wall_seconds"].get<double>();  // all of the run's steps, resumed ones too
+  // A resumed run reports all of its steps' wall time, the earlier pieces' too.
+  const double wall = a.resume ? r["run"]["wall_seconds"].get<double>() : sec;
   fmt::print("heap {}{}: {} particles, {} spheres, {:.3f} s of process in {:.0f} s wall ({:.2f} h{}) on {} threads, "
              "{:.3g} sphere-steps/s; angle of repose {:.1f}° (fit {:.1f}°), bulk density {:.0f} kg/m³{}\n",
              a.config, a.scale > 0 ? fmt::format(" at scale {}", a.scale) : "", r["run"]["particles"].get<long>(),
-             r["run"]["spheres"].get<long>(), r["run"]["time"].get<double>(), a.resume ? run_wall : sec,
-             (a.resume ? run_wall : sec) / 3600, a.resume ? fmt::format("; {:.0f} s since this resume", sec) : "",
+             r["run"]["spheres"].get<long>(), r["run"]["time"].get<double>(), wall, wall / 3600, a.resume ? fmt::format("; {:.0f} s since this resume", sec) : "",
              r["run"]["threads"].get<int>(), r["run"]["sphere_steps_per_s"].get<double>(),
              r["angle_of_repose_deg"].get<double>(), r["angle_of_repose_fit_deg"].get<double>(),
              r["bulk_density"].get<double>(), settled ? "" : " (PARTIAL: stopped before the heap settled)");
   if (!a.json.empty()) {
-    nlohmann::json j = {{"config", a.config}, {"wall_seconds", a.resume ? run_wall : sec}, {"settled", settled}, {"result", r},
+    nlohmann::json j = {{"config", a.config}, {"wall_seconds", wall}, {"settled", settled}, {"result", r},
                         {"units", {{"wall_seconds", "s"}}}};
     write_file_atomic(a.json, j.dump(2) + "\n");
   }
