@@ -10,7 +10,7 @@ namespace pb::app {
 void add_study_command(CLI::App& app, Action& action) {
   struct Args {
     std::string name, out;
-    bool quick = false, no_progress = false, dry_run = false;
+    bool quick = false, no_progress = false, dry_run = false, resume = false;
     int replicates = 3, threads = 0;
   };
   auto a = std::make_shared<Args>();
@@ -31,6 +31,9 @@ void add_study_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(0, 1024));
   cmd->add_flag("--no-progress", a->no_progress, "No progress line");
   cmd->add_flag("--dry-run", a->dry_run, "Read and check the case, its configs and overrides; run nothing");
+  cmd->add_flag("--resume", a->resume,
+                "Continue an interrupted study in its output folder: each heap with a checkpoint there resumes bit for "
+                "bit (a finished one is only measured again), the rest run from the start; vibrations rerun");
   cmd->add_option("-o,--output", a->out, "Output folder (default: study_<case>)");
   cmd->callback([&action, a] {
     action = [a] {
@@ -38,6 +41,7 @@ void add_study_command(CLI::App& app, Action& action) {
       o.quick = a->quick;
       o.replicates = a->replicates;
       o.dry_run = a->dry_run;
+      o.resume = a->resume;
       o.run.threads = a->threads;
       if (!a->no_progress) o.run.progress = lab::progress_printer();
       const auto file = lab::study_case_file(a->name, std::filesystem::current_path());

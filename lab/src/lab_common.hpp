@@ -81,6 +81,9 @@ struct Checkpointing {
 Checkpointing lab_checkpoints(Simulation& sim, const RunControl& rc, const std::string& kind,
                               std::function<nlohmann::json()> state);
 
+/// Whether `dir` holds a checkpoint of test `kind` (checkpoint.bin and <kind>_state.json).
+bool has_lab_checkpoint(const std::filesystem::path& dir, const std::string& kind);
+
 /// rc.resume: loads checkpoint.bin into `sim` and returns the measurement state saved with
 /// it. Throws pb::Error if either is missing or they are from different times.
 nlohmann::json resume_lab_run(Simulation& sim, const RunControl& rc, const std::string& kind);

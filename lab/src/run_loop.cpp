@@ -41,10 +41,14 @@ Checkpointing lab_checkpoints(Simulation& sim, const RunControl& rc, const std::
           }};
 }
 
+bool has_lab_checkpoint(const std::filesystem::path& dir, const std::string& kind) {
+  return std::filesystem::exists(dir / "checkpoint.bin") && std::filesystem::exists(dir / (kind + "_state.json"));
+}
+
 nlohmann::json resume_lab_run(Simulation& sim, const RunControl& rc, const std::string& kind) {
   if (!rc.out_dir) throw Error(fmt::format("{}: --resume needs the output folder of the run", kind));
   const auto ck = *rc.out_dir / "checkpoint.bin", state = *rc.out_dir / (kind + "_state.json");
-  if (!std::filesystem::exists(ck) || !std::filesystem::exists(state))
+  if (!has_lab_checkpoint(*rc.out_dir, kind))
     throw Error(fmt::format("{}: --resume: no checkpoint.bin and {}_state.json in {}", kind, kind, rc.out_dir->string()));
   dem::choose_resume_threads(ck, rc.threads, kind);
   sim.load_checkpoint(ck);

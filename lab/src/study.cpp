@@ -18,6 +18,7 @@
 #include "pb/lab/lab_config.hpp"
 #include "pb/lab/lab_tests.hpp"
 #include "pb/lab/parameter_set.hpp"
+#include "lab_common.hpp"
 
 namespace pb::lab {
 namespace {
@@ -177,6 +178,9 @@ std::string markdown(const Case& c, const StudyOptions& o, const nlohmann::json&
   const int threads = o.run.threads > 0 ? o.run.threads : omp_get_max_threads();
   md << fmt::format("\nWall times are means per replicate on this machine ({} thread{}); total {:.0f} s.\n\n",
                     threads, threads == 1 ? "" : "s", study.at("wall_seconds").get<double>());
+  if (const int n = study.at("resumed_runs").get<int>(); n > 0)
+    md << fmt::format("{} of the heaps resumed from their checkpoints (`--resume`): their wall times are their steps' "
+                      "time over all their pieces, and the total is this last invocation's.\n\n", n);
   md << "## Ours and the thesis\n\n"
         "| quantity | variant | ours (mean ± std) | thesis | difference | source |\n|---|---|---|---|---|---|\n";
   for (const auto& r : study.at("comparison")) {
@@ -265,7 +269,8 @@ nlohmann::json run_study(const std::filesystem::path& case_file, const StudyOpti
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const int total = static_cast<int>(c.variants.size()) * o.replicates;
-  int done = 0;
+  int done = 0, resumed = 0;
+  double fresh_wall = 0;  // this invocation's runs from the start: the ETA's rate
   nlohmann::json variants = nlohmann::json::array();
   std::map<std::string, nlohmann::json> summaries;
   for (std::size_t i = 0; i < c.variants.size(); ++i) {
@@ -278,23 +283,32 @@ nlohmann::json run_study(const std::filesystem::path& case_file, const StudyOpti
       p.set("seed", static_cast<double>(cfg.scenario.seed + k));
       RunControl rc = o.run;
       rc.out_dir = out / v.name / fmt::format("rep_{}", k);
-      const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-      log::info("study {}: {} replicate {}/{} (run {}/{}){}", c.chapter, v.label, k + 1, o.replicates, done + 1, total,
-                done > 0 ? fmt::format(", ETA {:.0f} s", elapsed / done * (total - done)) : "");
+      rc.resume = o.resume && has_lab_checkpoint(*rc.out_dir, "heap");
+      const int fresh = done - resumed;
+      log::info("study {}: {} replicate {}/{} (run {}/{}){}{}", c.chapter, v.label, k + 1, o.replicates, done + 1, total,
+                rc.resume ? ", resumed from its checkpoint" : "",
+                fresh > 0 ? fmt::format(", ETA ≤ {:.0f} s", fresh_wall / fresh * (total - done)) : "");
       auto ts = Clock::now();
       nlohmann::json rep = {{"heap", run_lab(cfg, p, rc)}};
-      heap_wall += std::chrono::duration<double>(Clock::now() - ts).count();
+      const double wall = std::chrono::duration<double>(Clock::now() - ts).count();
+      // A resumed heap's time is its steps' time over all its pieces, as its report counts it.
+      heap_wall += rc.resume ? rep["heap"]["run"]["wall_seconds"].get<double>() : wall;
+      if (rc.resume) ++resumed;
       if (v.vibrate) {
         ts = Clock::now();
         RunControl vr = rc;
+        vr.resume = false;
         vr.out_dir = *rc.out_dir / "vibrate";
         const nlohmann::json vib = run_lab(vibrate_config(cfg, *rc.out_dir, *v.vibrate, o.quick), p, vr);
-        vib_wall += std::chrono::duration<double>(Clock::now() - ts).count();
+        const double vwall = std::chrono::duration<double>(Clock::now() - ts).count();
+        vib_wall += vwall;
+        if (!rc.resume) fresh_wall += vwall;
         if (vib.contains("segregation")) {
           rep["vibrated"] = vib["segregation"]["states"].back();
           rep["vibrated_time"] = vib["segregation"]["time"].back();
         }
       }
+      if (!rc.resume) fresh_wall += wall;
       reps.push_back(rep);
       ++done;
     }
@@ -340,6 +354,7 @@ nlohmann::json run_study(const std::filesystem::path& case_file, const StudyOpti
                           {"chapter", c.chapter},
                           {"mode", o.quick ? "quick" : "full"},
                           {"replicates", o.replicates},
+                          {"resumed_runs", resumed},
                           {"variants", variants},
                           {"comparison", rows},
                           {"wall_seconds", std::chrono::duration<double>(Clock::now() - t0).count()},

@@ -4,10 +4,12 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "pb/core/error.hpp"
+#include "pb/lab/run_control.hpp"
 #include "pb/lab/study.hpp"
 #include "support/bead_configs.hpp"
 #include "support/temp_dir.hpp"
@@ -73,6 +75,52 @@ TEST(Study, ReportHoldsTheRunsOwnNumbers) {
   EXPECT_NE(md.find("| angle | a | "), std::string::npos) << md;
   EXPECT_NE(md.find("| cut | b vs a | "), std::string::npos) << md;
   EXPECT_TRUE(std::filesystem::exists(dir / "out/comparison.png"));
+}
+
+TEST(Study, AnInterruptedStudyResumesToTheSameReport) {
+  test::TempDir dir;
+  write_case(dir, "angle");
+  StudyOptions o;
+  o.replicates = 2;
+  o.run.threads = 2;
+  o.run.out_dir = dir / "whole";
+  const auto whole = run_study(dir / "case.yaml", o);
+
+  // The same study stopped in its second heap (variant a, replicate 1) after that heap's first
+  // checkpoint: a finished heap and its vibration before it, variant b not started.
+  std::atomic<bool> stop{false};
+  StudyOptions cut = o;
+  cut.run.out_dir = dir / "cut";
+  cut.run.cancel = &stop;
+  cut.run.progress_every = 0;  // a report at every check: the stop lands on the same step every time
+  int heap = -1;
+  double last = 1e9;
+  cut.run.progress = [&](const Progress& p) {
+    if (p.label != "heap") return;
+    if (p.time < last) ++heap;
+    last = p.time;
+    if (heap == 1 && p.time >= 0.07) stop = true;
+  };
+  EXPECT_THROW(run_study(dir / "case.yaml", cut), Cancelled);
+  ASSERT_TRUE(std::filesystem::exists(dir / "cut/a/rep_1/checkpoint.bin"));
+  ASSERT_FALSE(std::filesystem::exists(dir / "cut/a/rep_1/heap.json"));
+  ASSERT_FALSE(std::filesystem::exists(dir / "cut/b"));
+
+  StudyOptions again = o;
+  again.run.out_dir = dir / "cut";
+  again.resume = true;
+  const auto resumed = run_study(dir / "case.yaml", again);
+  EXPECT_EQ(resumed["resumed_runs"].get<int>(), 2);
+  // Every number of the report, and the interrupted heap's final state, as if never stopped.
+  ASSERT_EQ(resumed["comparison"].size(), whole["comparison"].size());
+  for (std::size_t i = 0; i < whole["comparison"].size(); ++i) {
+    EXPECT_EQ(resumed["comparison"][i]["ours_mean"], whole["comparison"][i]["ours_mean"]) << i;
+    EXPECT_EQ(resumed["comparison"][i]["ours_std"], whole["comparison"][i]["ours_std"]) << i;
+  }
+  for (const char* f : {"a/rep_1/particles_final.csv", "b/rep_1/particles_final.csv"})
+    EXPECT_EQ(test::read_text(dir / "cut" / f), test::read_text(dir / "whole" / f)) << f;
+  EXPECT_EQ(read_json(dir / "cut/a/rep_1/vibrate/vibrate.json")["segregation"],
+            read_json(dir / "whole/a/rep_1/vibrate/vibrate.json")["segregation"]);
 }
 
 TEST(Study, AMissingThesisKeyIsNamedBeforeAnyRun) {

@@ -17,6 +17,10 @@ struct StudyOptions {
   bool quick = false;     ///< each variant's quick_config (a small heap) and quick vibration
   int replicates = 3;
   bool dry_run = false;   ///< read and check every config and override, run nothing
+  /// Continue an interrupted study in run.out_dir: each replicate's heap with a checkpoint
+  /// there resumes from it bit for bit (a finished one is only measured again), the others
+  /// run from the start; vibrations rerun from their heap's final state.
+  bool resume = false;
   RunControl run;         ///< out_dir is required: the runs, study.json, report.md, comparison.png
 };
 
