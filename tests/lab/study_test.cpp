@@ -38,13 +38,19 @@ void write_case(const test::TempDir& dir, const std::string& thesis_key) {
                    "  - {label: shaken, variant: a, ours: vibrated.whole.materials.blue.number.cov, thesis: cut}\n");
 }
 
+/// Two replicates per variant on `threads` threads, into dir/out.
+StudyOptions two_replicates(const test::TempDir& dir, int threads, const char* out) {
+  StudyOptions o;
+  o.replicates = 2;
+  o.run.threads = threads;
+  o.run.out_dir = dir / out;
+  return o;
+}
+
 TEST(Study, ReportHoldsTheRunsOwnNumbers) {
   test::TempDir dir;
   write_case(dir, "angle");
-  StudyOptions o;
-  o.replicates = 2;
-  o.run.threads = 1;
-  o.run.out_dir = dir / "out";
+  const StudyOptions o = two_replicates(dir, 1, "out");
   const auto study = run_study(dir / "case.yaml", o);
   // The angle row: mean and population std of the two replicates' own heap.json.
   const double a0 = read_json(dir / "out/a/rep_0/heap.json")["angle_of_repose_deg"].get<double>();
@@ -80,10 +86,7 @@ TEST(Study, ReportHoldsTheRunsOwnNumbers) {
 TEST(Study, AnInterruptedStudyResumesToTheSameReport) {
   test::TempDir dir;
   write_case(dir, "angle");
-  StudyOptions o;
-  o.replicates = 2;
-  o.run.threads = 2;
-  o.run.out_dir = dir / "whole";
+  const StudyOptions o = two_replicates(dir, 2, "whole");
   const auto whole = run_study(dir / "case.yaml", o);
 
   // The same study stopped in its second heap (variant a, replicate 1) after that heap's first
