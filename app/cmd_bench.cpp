@@ -376,7 +376,8 @@ int bench_heap(const HeapArgs& a) {
   fmt::print("heap {}{}: {} particles, {} spheres, {:.3f} s of process in {:.0f} s wall ({:.2f} h{}) on {} threads, "
              "{:.3g} sphere-steps/s; angle of repose {:.1f}° (fit {:.1f}°), bulk density {:.0f} kg/m³{}\n",
              a.config, a.scale > 0 ? fmt::format(" at scale {}", a.scale) : "", r["run"]["particles"].get<long>(),
-             r["run"]["spheres"].get<long>(), r["run"]["time"].get<double>(), wall, wall / 3600, a.resume ? fmt::format("; {:.0f} s since this resume", sec) : "",
+             r["run"]["spheres"].get<long>(), r["run"]["time"].get<double>(), wall, wall / 3600,
+             a.resume ? fmt::format("; {:.0f} s since this resume", sec) : "",
              r["run"]["threads"].get<int>(), r["run"]["sphere_steps_per_s"].get<double>(),
              r["angle_of_repose_deg"].get<double>(), r["angle_of_repose_fit_deg"].get<double>(),
              r["bulk_density"].get<double>(), settled ? "" : " (PARTIAL: stopped before the heap settled)");

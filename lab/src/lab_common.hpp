@@ -67,6 +67,11 @@ struct SettleTracker {
   bool update(double t, double rms, bool ready);
 };
 
+/// Simulated time a bed still needs to meet `spec` (`quiet` of its quiet time done) if its rms
+/// speed keeps falling exponentially as it fell from rms0 at t0 to rms1 at t1; NaN when it is
+/// not falling.
+double settle_time_left(double t0, double rms0, double t1, double rms1, const SettleSpec& spec, double quiet);
+
 /// Periodic checkpoints of a lab run: `save` every `every` seconds of simulated time (0: off).
 struct Checkpointing {
   double every = 0;

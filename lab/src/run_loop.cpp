@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <optional>
 
@@ -28,6 +29,14 @@ bool SettleTracker::update(double t, double rms, bool ready) {
   }
   if (since < 0) since = t;
   return t - since >= spec.time;
+}
+
+double settle_time_left(double t0, double rms0, double t1, double rms1, const SettleSpec& spec, double quiet) {
+  const double quiet_left = std::max(0.0, spec.time - quiet);
+  if (rms1 < spec.speed) return quiet_left;
+  if (!(t1 > t0) || !(rms1 > 0) || !(rms0 > rms1)) return std::numeric_limits<double>::quiet_NaN();
+  const double decay = std::log(rms0 / rms1) / (t1 - t0);  // of ln(rms speed) [1/s]
+  return std::log(rms1 / spec.speed) / decay + spec.time;
 }
 
 Checkpointing lab_checkpoints(Simulation& sim, const RunControl& rc, const std::string& kind,
@@ -97,6 +106,8 @@ std::function<void(const Progress&)> progress_printer() {
     } else if (p.settle_need > 0) {
       state = fmt::format("fed 100 %, settling: rms speed {:.3g} m/s, needs < {:.3g} m/s for {:.3g} s ({:.0f} % so far)",
                           p.rms_speed, p.settle_speed, p.settle_need, 100 * std::min(1.0, p.settle_quiet / p.settle_need));
+      if (p.settle_eta_seconds <= p.eta_seconds)  // else max_time comes first (NaN: no estimate)
+        state += fmt::format(", at rest in ~{:.0f} s if it slows as it did lately", p.settle_eta_seconds);
     } else {
       state = fmt::format("rms speed {:.3g} m/s", p.rms_speed);
     }
@@ -116,6 +127,7 @@ bool run_checked(Simulation& sim, double check_dt, double max_time, const RunCon
   auto next_on_grid = [&](double every) { return dem::next_grid_index(sim.time(), sim.dt(), every) * every; };
   double next_check = next_on_grid(check_dt);
   double next_ck = ck.every > 0 ? next_on_grid(ck.every) : std::numeric_limits<double>::infinity();
+  std::deque<std::pair<double, double>> rms_seen;  // (time, rms speed) of the last progress reports
   std::optional<dem::SnapshotSeries> snapshots;
   if (rc.out_dir && sim.scenario().output.every > 0) {
     std::filesystem::create_directories(*rc.out_dir / series);
@@ -168,6 +180,13 @@ bool run_checked(Simulation& sim, double check_dt, double max_time, const RunCon
           p.settle_speed = settle->spec.speed;
           p.settle_need = settle->spec.time;
           p.settle_quiet = settle->since >= 0 ? sim.time() - settle->since : 0.0;
+          // The decay over the last ~10 reports, so one noisy report does not swing it.
+          rms_seen.emplace_back(t, p.rms_speed);
+          if (rms_seen.size() > 10) rms_seen.pop_front();
+          const double left = p.fed < 1 ? std::numeric_limits<double>::quiet_NaN()
+                                      : settle_time_left(rms_seen.front().first, rms_seen.front().second, t,
+                                                         p.rms_speed, settle->spec, p.settle_quiet);
+          if (std::isfinite(left)) p.settle_eta_seconds = wall_for_steps(left / sim.dt(), n_now, n_now, rate);
         }
         rc.progress(p);
       }

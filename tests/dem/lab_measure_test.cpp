@@ -5,6 +5,7 @@
 #include <numbers>
 #include <random>
 
+#include "lab_common.hpp"
 #include "pb/lab/heap_profile.hpp"
 #include "pb/lab/lab_tests.hpp"
 #include "pb/lab/packing.hpp"
@@ -84,6 +85,19 @@ std::vector<Sphere> simple_cubic(double r, double L) {
     for (double y = r; y < L; y += 2 * r)
       for (double z = r; z < L; z += 2 * r) s.push_back({Eigen::Vector3d(x, y, z), r});
   return s;
+}
+
+TEST(SettleEstimate, AnExponentialDecayReachesTheCriterionWhenItSays) {
+  // rms(t) = 0.1 e^{-5 t}: below 5 mm/s from t = ln(20)/5, at rest 0.1 s later.
+  const SettleSpec spec{0.005, 0.1};
+  auto rms = [](double t) { return 0.1 * std::exp(-5 * t); };
+  const double t_below = std::log(20.0) / 5;
+  EXPECT_NEAR(settle_time_left(0.2, rms(0.2), 0.3, rms(0.3), spec, 0), t_below - 0.3 + 0.1, 1e-12);
+  // Below the speed already: only the quiet time left.
+  EXPECT_NEAR(settle_time_left(0.6, rms(0.6), 0.7, rms(0.7), spec, 0.04), 0.06, 1e-12);
+  // A bed that is not slowing down gives no estimate.
+  EXPECT_TRUE(std::isnan(settle_time_left(0.2, 0.02, 0.3, 0.02, spec, 0)));
+  EXPECT_TRUE(std::isnan(settle_time_left(0.2, 0.02, 0.3, 0.03, spec, 0)));
 }
 
 TEST(Packing, SimpleCubicSolidFractionIsPiOverSix) {

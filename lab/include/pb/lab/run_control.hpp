@@ -31,6 +31,9 @@ struct Progress {
   /// Tests that wait for the bed to settle: the rms speed it must stay below, for how long,
   /// and how long it has so far (settle_need 0: the test does not settle).
   double settle_speed = 0, settle_need = 0, settle_quiet = 0;
+  /// Settling: wall time until the bed meets the criterion if its rms speed keeps falling
+  /// exponentially at its rate over the last reports (NaN: not falling, or still feeding).
+  double settle_eta_seconds = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct RunControl {
