@@ -335,7 +335,7 @@ DrumResult run_drum(const Scenario& scenario, const DrumSetup& d, const RunContr
   double start = -1;  // when the drum started turning (< 0: still filling)
   bool settled = false;
   // A checkpoint made after the start belongs to the turning drum: its scenario has the motion.
-  const auto state_file = rc.out_dir ? *rc.out_dir / "drum_state.json" : std::filesystem::path();
+  const auto state_file = rc.out_dir ? lab_checkpoint_files(*rc.out_dir, "drum").state : std::filesystem::path();
   if (rc.resume && !state_file.empty() && std::filesystem::exists(state_file)) {
     const nlohmann::json st = read_json_file(state_file);
     start = st.value("rotation_start", -1.0);

@@ -86,7 +86,14 @@ struct Checkpointing {
 Checkpointing lab_checkpoints(Simulation& sim, const RunControl& rc, const std::string& kind,
                               std::function<nlohmann::json()> state);
 
-/// Whether `dir` holds a checkpoint of test `kind` (checkpoint.bin and <kind>_state.json).
+/// The two files of a checkpoint of test `kind` in `dir`: the engine's checkpoint.bin and the
+/// measurement's <kind>_state.json.
+struct LabCheckpointFiles {
+  std::filesystem::path engine, state;
+};
+LabCheckpointFiles lab_checkpoint_files(const std::filesystem::path& dir, const std::string& kind);
+
+/// Whether `dir` holds both files of a checkpoint of test `kind`.
 bool has_lab_checkpoint(const std::filesystem::path& dir, const std::string& kind);
 
 /// rc.resume: loads checkpoint.bin into `sim` and returns the measurement state saved with

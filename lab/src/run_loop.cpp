@@ -39,24 +39,30 @@ double settle_time_left(double t0, double rms0, double t1, double rms1, const Se
   return std::log(rms1 / spec.speed) / decay + spec.time;
 }
 
+LabCheckpointFiles lab_checkpoint_files(const std::filesystem::path& dir, const std::string& kind) {
+  return {dir / "checkpoint.bin", dir / (kind + "_state.json")};
+}
+
 Checkpointing lab_checkpoints(Simulation& sim, const RunControl& rc, const std::string& kind,
                               std::function<nlohmann::json()> state) {
   if (!rc.out_dir || rc.checkpoint_every < 0) return {};
   return {rc.checkpoint_every, [&sim, dir = *rc.out_dir, kind, state = std::move(state)] {
             nlohmann::json st = state();
             st["time"] = sim.time();
-            sim.save_checkpoint(dir / "checkpoint.bin");
-            write_file_atomic(dir / (kind + "_state.json"), st.dump() + "\n");
+            const LabCheckpointFiles files = lab_checkpoint_files(dir, kind);
+            sim.save_checkpoint(files.engine);
+            write_file_atomic(files.state, st.dump() + "\n");
           }};
 }
 
 bool has_lab_checkpoint(const std::filesystem::path& dir, const std::string& kind) {
-  return std::filesystem::exists(dir / "checkpoint.bin") && std::filesystem::exists(dir / (kind + "_state.json"));
+  const LabCheckpointFiles files = lab_checkpoint_files(dir, kind);
+  return std::filesystem::exists(files.engine) && std::filesystem::exists(files.state);
 }
 
 nlohmann::json resume_lab_run(Simulation& sim, const RunControl& rc, const std::string& kind) {
   if (!rc.out_dir) throw Error(fmt::format("{}: --resume needs the output folder of the run", kind));
-  const auto ck = *rc.out_dir / "checkpoint.bin", state = *rc.out_dir / (kind + "_state.json");
+  const auto [ck, state] = lab_checkpoint_files(*rc.out_dir, kind);
   if (!has_lab_checkpoint(*rc.out_dir, kind))
     throw Error(fmt::format("{}: --resume: no checkpoint.bin and {}_state.json in {}", kind, kind, rc.out_dir->string()));
   dem::choose_resume_threads(ck, rc.threads, kind);
