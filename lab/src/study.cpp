@@ -288,27 +288,25 @@ nlohmann::json run_study(const std::filesystem::path& case_file, const StudyOpti
       log::info("study {}: {} replicate {}/{} (run {}/{}){}{}", c.chapter, v.label, k + 1, o.replicates, done + 1, total,
                 rc.resume ? ", resumed from its checkpoint" : "",
                 fresh > 0 ? fmt::format(", ETA ≤ {:.0f} s", fresh_wall / fresh * (total - done)) : "");
-      auto ts = Clock::now();
+      const auto rep_start = Clock::now();
       nlohmann::json rep = {{"heap", run_lab(cfg, p, rc)}};
-      const double wall = std::chrono::duration<double>(Clock::now() - ts).count();
       // A resumed heap's time is its steps' time over all its pieces, as its report counts it.
-      heap_wall += rc.resume ? rep["heap"]["run"]["wall_seconds"].get<double>() : wall;
+      heap_wall += rc.resume ? rep["heap"]["run"]["wall_seconds"].get<double>()
+                             : std::chrono::duration<double>(Clock::now() - rep_start).count();
       if (rc.resume) ++resumed;
       if (v.vibrate) {
-        ts = Clock::now();
+        const auto ts = Clock::now();
         RunControl vr = rc;
         vr.resume = false;
         vr.out_dir = *rc.out_dir / "vibrate";
         const nlohmann::json vib = run_lab(vibrate_config(cfg, *rc.out_dir, *v.vibrate, o.quick), p, vr);
-        const double vwall = std::chrono::duration<double>(Clock::now() - ts).count();
-        vib_wall += vwall;
-        if (!rc.resume) fresh_wall += vwall;
+        vib_wall += std::chrono::duration<double>(Clock::now() - ts).count();
         if (vib.contains("segregation")) {
           rep["vibrated"] = vib["segregation"]["states"].back();
           rep["vibrated_time"] = vib["segregation"]["time"].back();
         }
       }
-      if (!rc.resume) fresh_wall += wall;
+      if (!rc.resume) fresh_wall += std::chrono::duration<double>(Clock::now() - rep_start).count();
       reps.push_back(rep);
       ++done;
     }
