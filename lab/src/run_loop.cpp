@@ -186,13 +186,17 @@ bool run_checked(Simulation& sim, double check_dt, double max_time, const RunCon
           p.settle_speed = settle->spec.speed;
           p.settle_need = settle->spec.time;
           p.settle_quiet = settle->since >= 0 ? sim.time() - settle->since : 0.0;
-          // The decay over the last ~10 reports, so one noisy report does not swing it.
-          rms_seen.emplace_back(t, p.rms_speed);
-          if (rms_seen.size() > 10) rms_seen.pop_front();
-          const double left = p.fed < 1 ? std::numeric_limits<double>::quiet_NaN()
-                                      : settle_time_left(rms_seen.front().first, rms_seen.front().second, t,
-                                                         p.rms_speed, settle->spec, p.settle_quiet);
-          if (std::isfinite(left)) p.settle_eta_seconds = wall_for_steps(left / sim.dt(), n_now, n_now, rate);
+          // The decay over the last ~10 reports since the feed ended (a feeding bed's speeds
+          // would make it look steep), so one noisy report does not swing it.
+          if (p.fed < 1) {
+            rms_seen.clear();
+          } else {
+            rms_seen.emplace_back(t, p.rms_speed);
+            if (rms_seen.size() > 10) rms_seen.pop_front();
+            const double left = settle_time_left(rms_seen.front().first, rms_seen.front().second, t, p.rms_speed,
+                                                 settle->spec, p.settle_quiet);
+            if (std::isfinite(left)) p.settle_eta_seconds = wall_for_steps(left / sim.dt(), n_now, n_now, rate);
+          }
         }
         rc.progress(p);
       }
