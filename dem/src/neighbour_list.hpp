@@ -3,6 +3,7 @@
 // sorted by j, with the contact history of every pair carried across rebuilds.
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -22,6 +23,13 @@ struct NeighbourList {
     std::vector<int> v;
   };
   std::vector<Rows> scratch;
+  struct alignas(64) Bounds {            ///< a thread's part of the bounding box (not state)
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(HUGE_VAL), hi = Eigen::Vector3d::Constant(-HUGE_VAL);
+    double rmax = 0.0;
+  };
+  std::vector<Bounds> bounds;
+  std::vector<long> row_work;            ///< Σ candidates of the rows before each (not state)
+  std::vector<int> row_first;            ///< each thread's first row (not state)
   struct Previous {                      ///< the list before the last build (buffers reused, not state)
     std::vector<int> offset, j;
     std::vector<ContactHistory> history;
