@@ -9,6 +9,7 @@
 #include "pb/core/atomic_file.hpp"
 #include "pb/core/error.hpp"
 #include "pb/core/log.hpp"
+#include "pb/core/threads.hpp"
 #include "pb/shapegen/clump_builder.hpp"
 #include "pb/shapegen/mesh_io.hpp"
 #include "pb/shapegen/synthetic_grains.hpp"
@@ -153,6 +154,16 @@ std::string busy_note(const PourArgs& a) {
          (a.busy ? fmt::format(", {} busy process(es) running", a.busy) : "");
 }
 
+/// Measures and prints a cache line's round trip between two cores (before any busy process
+/// starts): the machine's figure that bounds what the two-thread rows can gain.
+std::optional<double> print_core_round_trip() {
+  const std::optional<double> ns = core_round_trip_ns();
+  if (ns) fmt::print("a cache line's round trip between two cores: {:.0f} ns (two threads gain less as it grows)\n", *ns);
+  else fmt::print("a cache line's round trip between two cores: not measured (fewer than two cores, or one held)\n");
+  return ns;
+}
+nlohmann::json round_trip_json(const std::optional<double>& ns) { return ns ? nlohmann::json(*ns) : nlohmann::json(nullptr); }
+
 /// The surface energies each thread count times: 0 (the baseline, in the same run) and
 /// --surface-energy if given.
 std::vector<double> pour_gammas(const PourArgs& a) {
@@ -167,6 +178,7 @@ int bench_whole_pour(const PourArgs& a) {
   const bool clumps = a.clumps > 0;
   const long bodies = clumps ? a.clumps : a.spheres;
   fmt::print("pour from insertion: {} rained into the box, {} steps timed whole{}\n", pour_bodies(a), a.steps, busy_note(a));
+  const std::optional<double> round_trip = print_core_round_trip();
   fmt::print("{:>8} {:>10} {:>12} {:>14} {:>10}\n", "threads", "bodies", "wall_s", "sphere-steps/s", "speed-up");
   const BusyCores busy(a.busy);
   nlohmann::json rows = nlohmann::json::array();
@@ -196,7 +208,10 @@ int bench_whole_pour(const PourArgs& a) {
                       {"wall_over_non_cohesive", wall / hertz_wall}});
     }
   }
-  if (!a.json.empty()) write_file_atomic(a.json, nlohmann::json{{"units", {{"wall_seconds", "s"}, {"sphere_steps_per_s", "1/s"}}}, {"rows", rows}}.dump(2) + "\n");
+  if (!a.json.empty())
+    write_file_atomic(a.json, nlohmann::json{{"units", {{"wall_seconds", "s"}, {"sphere_steps_per_s", "1/s"}, {"core_round_trip_ns", "ns"}}},
+                                             {"core_round_trip_ns", round_trip_json(round_trip)},
+                                             {"rows", rows}}.dump(2) + "\n");
   return 0;
 }
 
@@ -206,6 +221,7 @@ int bench_pour(const PourArgs& a) {
   if (a.whole) return bench_whole_pour(a);
   fmt::print("pour: {}, settle {:.3g} s, then the best of {} x {} timed steps{}\n", pour_bodies(a), a.settle, a.repeat,
              a.steps, busy_note(a));
+  const std::optional<double> round_trip = print_core_round_trip();
   const BusyCores busy(a.busy);
   // Sleeping OpenMP threads wake in ~25 µs per parallel region instead of ~3 µs spinning:
   // multi-thread rows then measure the wake-ups (scripts/test.sh sets PASSIVE for tests).
@@ -266,7 +282,8 @@ int bench_pour(const PourArgs& a) {
   if (!a.json.empty())
     write_file_atomic(a.json, nlohmann::json{{"units", {{"sphere_steps_per_s", "1/s"}, {"slowest_block_sphere_steps_per_s", "1/s"},
                                                         {"surface_energy", "J/m2"},
-                                                        {"bytes_per_sphere", "B"}}},
+                                                        {"bytes_per_sphere", "B"}, {"core_round_trip_ns", "ns"}}},
+                                             {"core_round_trip_ns", round_trip_json(round_trip)},
                                              {"rows", rows}}.dump(2) + "\n");
   return 0;
 }

@@ -2,6 +2,7 @@ include(GoogleTest)
 add_executable(pb_tests
   core/atomic_file_test.cpp
   core/csv_test.cpp
+  core/threads_test.cpp
   shapegen/mass_properties_test.cpp
   shapegen/union_properties_test.cpp
   shapegen/medial_axis_test.cpp

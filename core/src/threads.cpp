@@ -1,13 +1,19 @@
 #include "pb/core/threads.hpp"
 
 #include <omp.h>
+#include <pthread.h>
 #include <sched.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace pb {
 namespace {
@@ -65,6 +71,62 @@ void use_short_openmp_spins(char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
   setenv("GOMP_SPINCOUNT", std::to_string(kShortSpin).c_str(), 1);
   execv("/proc/self/exe", argv);  // returns only on failure: run on with libgomp's defaults
+}
+
+std::optional<double> core_round_trip_ns() {
+  cpu_set_t allowed;
+  if (sched_getaffinity(0, sizeof(allowed), &allowed) != 0) return std::nullopt;
+  int core[2], found = 0;
+  for (int c = 0; c < CPU_SETSIZE && found < 2; ++c)
+    if (CPU_ISSET(c, &allowed)) core[found++] = c;
+  if (found < 2) return std::nullopt;
+  constexpr long kBlock = 1000, kBlocks = 21;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
+  struct alignas(64) Line {
+    std::atomic<long> value{0};
+  } line;
+  std::atomic<bool> stop{false};
+  auto pin = [](int c) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(c, &one);
+    pthread_setaffinity_np(pthread_self(), sizeof(one), &one);
+  };
+  // Waits until the line holds `want`; false once `stop` is set (checked every 1024 loads).
+  auto await = [&](long want, bool keep_time) {
+    for (long spin = 1;; ++spin) {
+      if (line.value.load(std::memory_order_acquire) == want) return true;
+      if ((spin & 1023) == 0) {
+        if (keep_time && std::chrono::steady_clock::now() > deadline) stop.store(true);
+        if (stop.load(std::memory_order_relaxed)) return false;
+      }
+    }
+  };
+  std::vector<double> blocks;  // ns per round trip
+  std::thread answer([&] {     // answers each odd value with the next even one
+    pin(core[1]);
+    for (long v = 1; await(v, false); v += 2) line.value.store(v + 1, std::memory_order_release);
+  });
+  std::thread ask([&] {
+    pin(core[0]);
+    long v = 1;
+    for (long b = 0; b < kBlocks && !stop.load(); ++b) {
+      const auto t0 = std::chrono::steady_clock::now();
+      long k = 0;
+      for (; k < kBlock; ++k, v += 2) {
+        line.value.store(v, std::memory_order_release);
+        if (!await(v + 1, true)) break;
+      }
+      if (k < kBlock) break;
+      blocks.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / kBlock);
+    }
+    stop.store(true);
+  });
+  ask.join();
+  answer.join();
+  if (blocks.empty()) return std::nullopt;
+  std::nth_element(blocks.begin(), blocks.begin() + blocks.size() / 2, blocks.end());
+  return blocks[blocks.size() / 2];
 }
 
 void use_available_cores() {

@@ -19,6 +19,13 @@ std::optional<double> cgroup_cpu_quota();
 /// only when no re-exec happened (or it failed).
 void use_short_openmp_spins(char** argv);
 
+/// The round trip of a cache line between the first two cores this process may use [ns]:
+/// two threads pinned to them pass a counter back and forth, the median of blocks of
+/// passes. Two threads' gain on a DEM step falls as it grows (the records at their shares'
+/// boundary cross between the cores every step). Nothing with fewer than two cores, or when
+/// no block completes within 0.1 s (a partner core held by another process).
+std::optional<double> core_round_trip_ns();
+
 /// Default OpenMP team size: available_cores() unless OMP_NUM_THREADS is set.
 void use_available_cores();
 
