@@ -22,6 +22,7 @@
 #include <fstream>
 #include <random>
 #include <csignal>
+#include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -154,10 +155,34 @@ std::string busy_note(const PourArgs& a) {
          (a.busy ? fmt::format(", {} busy process(es) running", a.busy) : "");
 }
 
+/// A cache line's round trip between two cores, measured in a child process: its two
+/// threads' allocations would otherwise change where this process' later arrays lie, which
+/// moved the two-thread settled bed by ±10 % here.
+std::optional<double> round_trip_in_child() {
+  int fd[2];
+  if (::pipe(fd) != 0) return std::nullopt;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const double ns = core_round_trip_ns().value_or(-1.0);
+    [[maybe_unused]] const auto written = ::write(fd[1], &ns, sizeof(ns));
+    ::_exit(0);
+  }
+  ::close(fd[1]);
+  double ns = -1.0;
+  if (pid > 0) {
+    pollfd ready{fd[0], POLLIN, 0};
+    if (::poll(&ready, 1, 2000) != 1 || ::read(fd[0], &ns, sizeof(ns)) != sizeof(ns)) ns = -1.0;
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+  }
+  ::close(fd[0]);
+  return ns > 0.0 ? std::optional<double>(ns) : std::nullopt;
+}
+
 /// Measures and prints a cache line's round trip between two cores (before any busy process
 /// starts): the machine's figure that bounds what the two-thread rows can gain.
 std::optional<double> print_core_round_trip() {
-  const std::optional<double> ns = core_round_trip_ns();
+  const std::optional<double> ns = round_trip_in_child();
   if (ns) fmt::print("a cache line's round trip between two cores: {:.0f} ns (two threads gain less as it grows)\n", *ns);
   else fmt::print("a cache line's round trip between two cores: not measured (fewer than two cores, or one held)\n");
   return ns;

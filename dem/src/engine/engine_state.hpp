@@ -216,17 +216,22 @@ struct Simulation::Impl {
     std::vector<int> v;
   };
   std::vector<BodyList> t_impulse_bodies;  // each share's part of the next impulse_bodies
-  std::vector<std::vector<PairRef>> pair_refs;       // per-thread pairs in contact this step
+  /// Each share's pairs in contact this step (a cache line each: collect_pairs writes the
+  /// vector's header).
+  struct alignas(64) PairList {
+    std::vector<PairRef> v;
+  };
+  std::vector<PairList> pair_refs;
   std::vector<std::unique_ptr<PairBatch>> batches;   // per-thread SoA batch for the pair kernel
   std::vector<std::unique_ptr<PairBatch>> wall_batches;  // and for the wall kernel
   std::size_t contacts = 0;
-  std::vector<double> share_kinetic;  // kinetic energy of each share's bodies after the kick
-  /// Each share's part of next_drift_bound: the largest |v + F dt/2m|² after the kick and
-  /// the largest (|J| dt + |S|)/m of its sub-stepped bodies.
-  struct alignas(64) ShareBound {
-    double drift_v2 = 0.0, impulse_step = 0.0;
+  /// Each share's sums after its kick, a cache line each (two threads write them): the
+  /// kinetic energy of its bodies, and its part of next_drift_bound, the largest
+  /// |v + F dt/2m|² and the largest (|J| dt + |S|)/m of its sub-stepped bodies.
+  struct alignas(64) ShareSums {
+    double kinetic = 0.0, drift_v2 = 0.0, impulse_step = 0.0;
   };
-  std::vector<ShareBound> share_bound;
+  std::vector<ShareSums> share_sums;
   TeamTuner tuner;
   /// Threads for this step's parallel loops (≤ threads; the shares stay `threads`).
   int team_size(int threads) { return tuner.size(threads); }

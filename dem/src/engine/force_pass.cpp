@@ -71,8 +71,7 @@ void Simulation::Impl::compute_forces(bool predicted, double kick, bool drift) {
   t_impulses.resize(threads);
   t_impulse_bodies.resize(threads);
   pair_refs.resize(threads);
-  share_kinetic.assign(threads, 0.0);
-  share_bound.assign(threads, ShareBound{});
+  share_sums.assign(threads, ShareSums{});
   while (static_cast<int>(batches.size()) < threads) batches.push_back(std::make_unique<PairBatch>());
   while (static_cast<int>(wall_batches.size()) < threads) wall_batches.push_back(std::make_unique<PairBatch>());
   const int ne = static_cast<int>(e.size());
@@ -103,7 +102,7 @@ void Simulation::Impl::compute_forces(bool predicted, double kick, bool drift) {
     }
   for (int tid = me; tid < threads; tid += team_now) {  // share tid, in order
     double kinetic = 0.0;
-    ShareBound& bound = share_bound[tid];
+    ShareSums& sums = share_sums[tid];
     const int begin = part.first[tid], end = part.first[tid + 1];
     for (auto* buf : {&tf, &tt}) {
       auto& mine = (*buf)[tid];
@@ -115,7 +114,7 @@ void Simulation::Impl::compute_forces(bool predicted, double kick, bool drift) {
     sink.limit = sc.max_overlap;
     std::vector<MeshTouch> touches;
     std::vector<MeshContactMemory> memory;
-    auto& pairs = pair_refs[tid];
+    auto& pairs = pair_refs[tid].v;
     pairs.clear();
     if (drift) {
       // The rows whose partners are all this share's own first, in whole batches; then,
@@ -163,7 +162,7 @@ void Simulation::Impl::compute_forces(bool predicted, double kick, bool drift) {
         if (kick > 0.0) {
           const KickResult r = kick_spheres(sphere_run(c0, c1, false), kick, &b.mass[c0]);
           kinetic += r.kinetic;
-          bound.drift_v2 = std::max(bound.drift_v2, r.max_drift_v2);
+          sums.drift_v2 = std::max(sums.drift_v2, r.max_drift_v2);
         }
       }
     };
@@ -196,9 +195,9 @@ void Simulation::Impl::compute_forces(bool predicted, double kick, bool drift) {
     gather_impulses(tid, blo, bhi);
     for (int ib : t_impulse_bodies[tid].v) {
       const double step = (b.impulse[ib].norm() * dt + b.shift[ib].norm()) * inv_mass[ib];
-      bound.impulse_step = std::max(bound.impulse_step, std::isfinite(step) ? step : HUGE_VAL);
+      sums.impulse_step = std::max(sums.impulse_step, std::isfinite(step) ? step : HUGE_VAL);
     }
-    share_kinetic[tid] = kinetic;
+    sums.kinetic = kinetic;
   }
   }
   if (drift) finish_drift(disp2, bad, t);
@@ -208,12 +207,12 @@ void Simulation::Impl::compute_forces(bool predicted, double kick, bool drift) {
     impulse_bodies.insert(impulse_bodies.end(), t_impulse_bodies[th].v.begin(), t_impulse_bodies[th].v.end());
   if (kick > 0.0) {
     kinetic_now = 0.0;
-    for (double k : share_kinetic) kinetic_now += k;  // in share order, whatever the team
+    for (const ShareSums& s : share_sums) kinetic_now += s.kinetic;  // in share order, whatever the team
   }
   next_drift_bound = HUGE_VAL;
   if (kick > 0.0 && general_bodies.empty()) {  // |Δx| ≤ |v + F dt/2m| dt + (|J| dt + |S|)/m
     double v2 = 0.0, step = 0.0;
-    for (const ShareBound& s : share_bound) v2 = std::max(v2, s.drift_v2), step = std::max(step, s.impulse_step);
+    for (const ShareSums& s : share_sums) v2 = std::max(v2, s.drift_v2), step = std::max(step, s.impulse_step);
     next_drift_bound = std::sqrt(v2) * dt + step;
     if (!std::isfinite(next_drift_bound)) next_drift_bound = HUGE_VAL;
   }
