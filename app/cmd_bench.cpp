@@ -157,7 +157,7 @@ std::string busy_note(const PourArgs& a) {
 
 /// A cache line's round trip between two cores, measured in a child process: its two
 /// threads' allocations would otherwise change where this process' later arrays lie, which
-/// moved the two-thread settled bed by ±10 % here.
+/// moved the two-thread settled bed by up to 15 % here (docs/dem.md, stop 28).
 std::optional<double> round_trip_in_child() {
   int fd[2];
   if (::pipe(fd) != 0) return std::nullopt;
