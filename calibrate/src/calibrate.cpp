@@ -230,7 +230,8 @@ struct Loop {
     std::vector<const Evaluation*> ok;
     for (const auto& e : history)
       if (e.ok) ok.push_back(&e);
-    gps.assign(targets.size(), {});
+    gps.clear();
+    gps.resize(targets.size());  // default-made (a copy of one would read its unset LLT)
     if (ok.size() < 2) return;
     Eigen::MatrixXd X(ok.size(), d);
     for (std::size_t i = 0; i < ok.size(); ++i) X.row(i) = to_u(ok[i]->x).transpose();

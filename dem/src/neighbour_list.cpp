@@ -85,7 +85,7 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& x, const std::vect
         const int q = items[k];
         const double lim = ri + cells.r[k] + reach;
         out[used] = q;
-        used += (q > i) & (cells.body[k] != bi) & ((cells.x[k] - xi).squaredNorm() < lim * lim);
+        used += int{q > i} & int{cells.body[k] != bi} & int{(cells.x[k] - xi).squaredNorm() < lim * lim};
       }
     return used;
   };

@@ -62,7 +62,7 @@ PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, d
   for (int i = 0; i < m; ++i) {
     const double* xi = x + 3 * i;
     const double* vi = v + 3 * i;
-    finite[i] = (std::abs(xi[0] + xi[1] + xi[2]) <= kMax) & (std::abs(vi[0] + vi[1] + vi[2]) <= kMax);
+    finite[i] = int{std::abs(xi[0] + xi[1] + xi[2]) <= kMax} & int{std::abs(vi[0] + vi[1] + vi[2]) <= kMax};
     d2[i] = dx[3 * i] * dx[3 * i] + dx[3 * i + 1] * dx[3 * i + 1] + dx[3 * i + 2] * dx[3 * i + 2];
   }
   for (int i = 0; i < m; ++i) {  // the element record at the force time

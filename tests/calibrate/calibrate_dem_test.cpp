@@ -13,6 +13,13 @@
 namespace pb::calibrate {
 namespace {
 
+/// Options with the progress line off (a designated initializer would leave out_dir unnamed).
+CalibrationOptions quiet() {
+  CalibrationOptions o;
+  o.progress = false;
+  return o;
+}
+
 const std::string kHeap = test::kBeads2mm +
     "seed: 5\n"
     "heap:\n"
@@ -70,7 +77,7 @@ TEST(CalibrateDem, HiddenTruthOnATinyHeap) {
   // The direct strategy on the same case, for comparison.
   c.method.strategy = "direct";
   c.method.max_evaluations = 30;
-  const CalibrationResult d = calibrate(c, lab_evaluator(c, std::nullopt, 1), {.progress = false});
+  const CalibrationResult d = calibrate(c, lab_evaluator(c, std::nullopt, 1), quiet());
   RecordProperty("direct_evaluations", static_cast<int>(d.history.size()));
   RecordProperty("direct_converged", d.converged ? 1 : 0);
   std::printf("surrogate: %zu evaluations (converged %d); direct LN_BOBYQA: %zu evaluations (converged %d)\n",

@@ -81,7 +81,7 @@ TEST(Incline, RollsWithoutSlipBelowTheCriticalAngle) {
 // (10⁻⁹ with rolling friction): the slip while the spring builds up again.
 TEST(Incline, ATriangulatedInclineIsThePlane) {
   const double theta = 0.4;
-  for (const auto [mu, mu_r] : {std::pair{0.5, 0.05}, std::pair{0.5, 0.0}, std::pair{0.1, 0.0}}) {
+  for (const auto& [mu, mu_r] : {std::pair{0.5, 0.05}, std::pair{0.5, 0.0}, std::pair{0.1, 0.0}}) {
     const double plane = incline_acceleration(theta, mu, mu_r);
     EXPECT_NEAR(incline_acceleration(theta, mu, mu_r, 0.1e-3) / plane, 1.0, 1e-10) << "mu " << mu << ", mu_r " << mu_r;
   }
