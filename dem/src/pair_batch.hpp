@@ -22,7 +22,11 @@ struct BodyAccelerations {
 };
 
 struct PairBatch {
-  static constexpr int kSize = 64;
+  /// Lanes per batch. 32: the batch (~70 lane arrays) is then 18 KB, inside the 32 KB L1
+  /// data cache with the records it is gathered from; at 64 (36 KB) the two-thread settled
+  /// bed lost 15-20 % in 10 of 24 heap layouts (a few bytes more or less allocated before
+  /// the run), one thread nothing, and at 32 neither loses in any (docs/dem.md, stop 29).
+  static constexpr int kSize = 32;
   // in: x_i − x_j, radii, body masses, v_i − v_j (element centres), ω_i, ω_j;
   // in/out: the tangential spring ξ.
   alignas(64) double dx[kSize], dy[kSize], dz[kSize], ri[kSize], rj[kSize], mi[kSize], mj[kSize];

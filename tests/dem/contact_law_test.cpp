@@ -130,9 +130,9 @@ void expect_every_kind_of_lane(const LaneTally& t, int over, int n) {
   EXPECT_EQ(over, t.over);
   EXPECT_GT(over, 0);
   EXPECT_LT(over, t.touching);
-  EXPECT_GT(t.touching, 30);
+  EXPECT_GT(t.touching, n / 2);
   EXPECT_LT(t.touching, n);
-  EXPECT_GT(t.sliding, 5);
+  EXPECT_GT(t.sliding, n / 10);
   EXPECT_LT(t.sliding, t.touching);
 }
 
@@ -153,7 +153,7 @@ TEST(ContactLaw, BatchKernelMatchesEvaluateContact) {
   auto batch = std::make_unique<PairBatch>();
   PairBatch& b = *batch;
   b.fill_law(law);
-  const int n = 50;  // not a multiple of the vector width: the scalar tail too
+  const int n = PairBatch::kSize - 3;  // not a multiple of the vector width: the scalar tail too
   const double dt = 1e-6;
   std::vector<ContactHistory> hist(n);
   std::vector<Eigen::Vector3d> d(n), dv(n), wi(n), wj(n), hi(n), hj(n), ai(n), aj(n);
@@ -240,7 +240,7 @@ TEST(ContactLaw, WallBatchKernelMatchesEvaluateContact) {
   auto vec = [&](double s) { return Eigen::Vector3d(s * u(rng), s * u(rng), s * u(rng)); };
   auto batch = std::make_unique<PairBatch>();
   PairBatch& b = *batch;
-  const int n = 45;
+  const int n = PairBatch::kSize - 5;
   const double dt = 1e-6;
   std::vector<ContactHistory> hist(n);
   std::vector<Eigen::Vector3d> nrm(n), dv(n), w(n), arm(n);
@@ -288,7 +288,7 @@ TEST(ContactLaw, CohesiveBatchKernelsMatchEvaluateContact) {
     auto vec = [&](double s) { return Eigen::Vector3d(s * u(rng), s * u(rng), s * u(rng)); };
     auto batch = std::make_unique<PairBatch>();
     PairBatch& b = *batch;
-    const int n = 48;
+    const int n = PairBatch::kSize;  // contacts; the lanes are those the gather keeps
     const double dt = 1e-6;
     std::vector<ContactHistory> hist(n);
     std::vector<Eigen::Vector3d> nrm(n), dv(n);
