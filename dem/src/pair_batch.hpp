@@ -22,10 +22,10 @@ struct BodyAccelerations {
 };
 
 struct PairBatch {
-  /// Lanes per batch. 32: the batch (~70 lane arrays) is then 18 KB, inside the 32 KB L1
-  /// data cache with the records it is gathered from; at 64 (36 KB) the two-thread settled
-  /// bed lost 15-20 % in 10 of 24 heap layouts (a few bytes more or less allocated before
-  /// the run), one thread nothing, and at 32 neither loses in any (docs/dem.md, stop 29).
+  /// Lanes per batch. At 64 (36 KB, more than the L1 data cache) the two-thread settled bed
+  /// lost 15-20 % in 10 of 24 heap layouts while the VM's cores were far apart (a few bytes
+  /// more or less allocated before the run decided it); at 32 (18 KB) it lost in none, and one
+  /// thread runs as fast (docs/dem.md, stop 29).
   static constexpr int kSize = 32;
   // in: x_i − x_j, radii, body masses, v_i − v_j (element centres), ω_i, ω_j;
   // in/out: the tangential spring ξ.
