@@ -8,17 +8,11 @@
 #include "pb/lab/lab_config.hpp"
 #include "pb/lab/lab_tests.hpp"
 #include "support/bead_configs.hpp"
+#include "support/calibration_options.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pb::calibrate {
 namespace {
-
-/// Options with the progress line off (a designated initializer would leave out_dir unnamed).
-CalibrationOptions quiet() {
-  CalibrationOptions o;
-  o.progress = false;
-  return o;
-}
 
 const std::string kHeap = test::kBeads2mm +
     "seed: 5\n"
@@ -77,7 +71,7 @@ TEST(CalibrateDem, HiddenTruthOnATinyHeap) {
   // The direct strategy on the same case, for comparison.
   c.method.strategy = "direct";
   c.method.max_evaluations = 30;
-  const CalibrationResult d = calibrate(c, lab_evaluator(c, std::nullopt, 1), quiet());
+  const CalibrationResult d = calibrate(c, lab_evaluator(c, std::nullopt, 1), test::quiet());
   RecordProperty("direct_evaluations", static_cast<int>(d.history.size()));
   RecordProperty("direct_converged", d.converged ? 1 : 0);
   std::printf("surrogate: %zu evaluations (converged %d); direct LN_BOBYQA: %zu evaluations (converged %d)\n",

@@ -13,17 +13,11 @@
 #include "pb/calibrate/cohesion.hpp"
 #include "pb/calibrate/gaussian_process.hpp"
 #include "pb/core/error.hpp"
+#include "support/calibration_options.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pb::calibrate {
 namespace {
-
-/// Options with the progress line off (a designated initializer would leave out_dir unnamed).
-CalibrationOptions quiet() {
-  CalibrationOptions o;
-  o.progress = false;
-  return o;
-}
 
 TEST(GaussianProcess, LearnsANoisyFunctionAndKnowsItsUncertainty) {
   auto f = [](const Eigen::VectorXd& u) { return std::sin(3 * u[0]) + 2 * u[1] * u[1]; };
@@ -115,7 +109,7 @@ TEST(Calibrate, SurrogateFindsTheHiddenTruth) {
   const std::vector<double> truth = {0.55, 0.12};
   CalibrationConfig c = fake_config("surrogate", truth);
   c.method.max_evaluations = 12;
-  const CalibrationResult r = calibrate(c, fake_evaluator(), quiet());
+  const CalibrationResult r = calibrate(c, fake_evaluator(), test::quiet());
   ASSERT_GE(r.best, 0);
   EXPECT_TRUE(r.converged) << r.history.size() << " evaluations";
   EXPECT_LE(r.history.size(), 12u);
@@ -135,7 +129,7 @@ TEST(Calibrate, DirectStrategiesOnTheSameCase) {
     CalibrationConfig c = fake_config("direct", truth);
     c.method.algorithm = alg;
     c.method.max_evaluations = 80;
-    const CalibrationResult r = calibrate(c, fake_evaluator(), quiet());
+    const CalibrationResult r = calibrate(c, fake_evaluator(), test::quiet());
     ASSERT_GE(r.best, 0) << alg;
     EXPECT_TRUE(r.converged) << alg << ": " << r.history.size() << " evaluations, objective " << r.history[r.best].objective;
     RecordProperty(std::string("evaluations_") + alg, static_cast<int>(r.history.size()));
@@ -146,7 +140,7 @@ TEST(Calibrate, FailedPointsAreRecordedAndSkipped) {
   CalibrationConfig c = fake_config("surrogate", {0.55, 0.12});
   c.method.max_evaluations = 16;
   const auto fail = [](const std::vector<double>& x) { return x[0] > 0.75 ? std::string("the funnel jammed") : std::string(); };
-  const CalibrationResult r = calibrate(c, fake_evaluator(fail), quiet());
+  const CalibrationResult r = calibrate(c, fake_evaluator(fail), test::quiet());
   int failed = 0;
   for (const auto& e : r.history) {
     if (!e.ok) {
@@ -158,7 +152,7 @@ TEST(Calibrate, FailedPointsAreRecordedAndSkipped) {
   EXPECT_TRUE(r.converged);
   // Every point failing: a result with a warning, not an exception.
   c.method.max_evaluations = 8;
-  const CalibrationResult none = calibrate(c, fake_evaluator([](const auto&) { return std::string("blew up"); }), quiet());
+  const CalibrationResult none = calibrate(c, fake_evaluator([](const auto&) { return std::string("blew up"); }), test::quiet());
   EXPECT_EQ(none.best, -1);
   EXPECT_FALSE(none.warnings.empty());
 }
@@ -255,7 +249,7 @@ TEST(Calibrate, OneTargetTwoParametersIsFlaggedNotIdentifiable) {
     for (auto s : seeds) m.values[0].push_back(FakeHeap().measure(x, s)[0]);
     return m;
   };
-  const CalibrationResult r = calibrate(c, angle_only, quiet());
+  const CalibrationResult r = calibrate(c, angle_only, test::quiet());
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_NE(r.warnings[0].find("not identifiable"), std::string::npos) << r.warnings[0];
 }
@@ -266,7 +260,7 @@ TEST(Calibrate, ATargetOutOfReachIsNamed) {
   CalibrationConfig c = fake_config("surrogate", {0.55, 0.12});
   c.experiments[0].targets[1].value = 420;
   c.method.max_evaluations = 10;
-  const CalibrationResult r = calibrate(c, fake_evaluator(), quiet());
+  const CalibrationResult r = calibrate(c, fake_evaluator(), test::quiet());
   EXPECT_FALSE(r.converged);
   int reach = 0;
   for (const auto& w : r.warnings) {
