@@ -222,8 +222,11 @@ struct Simulation::Impl {
     std::vector<PairRef> v;
   };
   std::vector<PairList> pair_refs;
-  std::vector<std::unique_ptr<PairBatch>> batches;   // per-thread SoA batch for the pair kernel
-  std::vector<std::unique_ptr<PairBatch>> wall_batches;  // and for the wall kernel
+  /// Each share's SoA batch for the pair kernel and for the wall kernel, made by the thread
+  /// that first computes the share (in its own malloc arena, first touched there: made by the
+  /// master, the other thread's gather lost in some heap layouts; docs/dem.md, stop 29).
+  std::vector<std::unique_ptr<PairBatch>> batches;
+  std::vector<std::unique_ptr<PairBatch>> wall_batches;
   std::size_t contacts = 0;
   /// Each share's sums after its kick, a cache line each (two threads write them): the
   /// kinetic energy of its bodies, and its part of next_drift_bound, the largest

@@ -72,8 +72,8 @@ void Simulation::Impl::compute_forces(bool predicted, double kick, bool drift) {
   t_impulse_bodies.resize(threads);
   pair_refs.resize(threads);
   share_sums.assign(threads, ShareSums{});
-  while (static_cast<int>(batches.size()) < threads) batches.push_back(std::make_unique<PairBatch>());
-  while (static_cast<int>(wall_batches.size()) < threads) wall_batches.push_back(std::make_unique<PairBatch>());
+  if (static_cast<int>(batches.size()) < threads) batches.resize(threads);
+  if (static_cast<int>(wall_batches.size()) < threads) wall_batches.resize(threads);
   const int ne = static_cast<int>(e.size());
   if (part.threads != threads || part.build != stats.neighbour_builds) partition_contacts(threads);
   const PairLaw* uniform = single_material >= 0 ? &sc.materials.law(single_material, single_material) : nullptr;
@@ -110,6 +110,8 @@ void Simulation::Impl::compute_forces(bool predicted, double kick, bool drift) {
       std::fill(mine.begin() + begin, mine.begin() + part.written_end[tid], Eigen::Vector3d::Zero());
     }
     t_impulses[tid].v.clear();
+    if (!batches[tid]) batches[tid] = std::make_unique<PairBatch>();  // first touched by its thread
+    if (!wall_batches[tid]) wall_batches[tid] = std::make_unique<PairBatch>();
     Sink sink{tf[tid].data(), tt[tid].data(), &t_impulses[tid].v};
     sink.limit = sc.max_overlap;
     std::vector<MeshTouch> touches;
