@@ -206,22 +206,15 @@ struct Simulation::Impl {
 
   // ---- thread shares and per-thread buffers ------------------------------------------
   std::vector<std::vector<Eigen::Vector3d>> tf, tt;  // per-thread force/torque buffers
-  /// Each share's sub-stepped contacts, in its pair order; a cache line each (a thread's
-  /// push_back writes its vector's header, which must not share a line with another's).
-  struct alignas(64) ImpulseList {
-    std::vector<ImpulseEntry> v;
+  /// A share's own vector in a cache line of its own: a thread's push_back or resize writes
+  /// the vector's header, which must not share a line with another share's.
+  template <class T>
+  struct alignas(64) ShareVector {
+    std::vector<T> v;
   };
-  std::vector<ImpulseList> t_impulses;
-  struct alignas(64) BodyList {
-    std::vector<int> v;
-  };
-  std::vector<BodyList> t_impulse_bodies;  // each share's part of the next impulse_bodies
-  /// Each share's pairs in contact this step (a cache line each: collect_pairs writes the
-  /// vector's header).
-  struct alignas(64) PairList {
-    std::vector<PairRef> v;
-  };
-  std::vector<PairList> pair_refs;
+  std::vector<ShareVector<ImpulseEntry>> t_impulses;  // each share's sub-stepped contacts, in its pair order
+  std::vector<ShareVector<int>> t_impulse_bodies;     // each share's part of the next impulse_bodies
+  std::vector<ShareVector<PairRef>> pair_refs;        // each share's pairs in contact this step
   /// Each share's SoA batch for the pair kernel and for the wall kernel, made by the thread
   /// that first computes the share (in its own malloc arena, first touched there: made by the
   /// master, the other thread's gather lost in some heap layouts; docs/dem.md, stop 29).
