@@ -130,9 +130,9 @@ void expect_every_kind_of_lane(const LaneTally& t, int over, int n) {
   EXPECT_EQ(over, t.over);
   EXPECT_GT(over, 0);
   EXPECT_LT(over, t.touching);
-  EXPECT_GT(t.touching, n / 2);
+  EXPECT_GT(t.touching, 3 * n / 5);  // the 30 of 50 lanes this held at 64-lane batches
   EXPECT_LT(t.touching, n);
-  EXPECT_GT(t.sliding, n / 10);
+  EXPECT_GT(t.sliding, n / 10);  // and 5 of 50
   EXPECT_LT(t.sliding, t.touching);
 }
 
