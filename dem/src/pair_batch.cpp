@@ -204,13 +204,13 @@ template <bool kArms, bool kWall, bool kCohesive, bool kSub>
     // A wall: ω relative to the wall's own (wj: its spin, 0 unless it turns).
     const double rx = kWall ? b.wix[c] - b.wjx[c] : b.wix[c], ry = kWall ? b.wiy[c] - b.wjy[c] : b.wiy[c],
                  rz = kWall ? b.wiz[c] - b.wjz[c] : b.wiz[c];
-    const double si = mag_i * inverse_spin_rate(rx * rx + ry * ry + rz * rz);
+    const double si = mag_i * (kWall ? inverse_spin_rate(rx * rx + ry * ry + rz * rz) : b.iwi[c]);
     b.tix[c] = -si * rx - li * nf[0];
     b.tiy[c] = -si * ry - li * nf[1];
     b.tiz[c] = -si * rz - li * nf[2];
     if constexpr (!kWall) {
       const double mag_j = rolling_torque_magnitude(b.mu_r[c], fn_abs, lever_j, b.capj[c]);
-      const double sj = mag_j * inverse_spin_rate(b.wjx[c] * b.wjx[c] + b.wjy[c] * b.wjy[c] + b.wjz[c] * b.wjz[c]);
+      const double sj = mag_j * b.iwj[c];
       b.tjx[c] = -sj * b.wjx[c] - lj * nf[0];
       b.tjy[c] = -sj * b.wjy[c] - lj * nf[1];
       b.tjz[c] = -sj * b.wjz[c] - lj * nf[2];

@@ -37,6 +37,9 @@ struct PairBatch {
   // elements (has = 1) the arm from the body centre to the element centre (the lever is then
   // |arm ∓ l n|).
   alignas(64) double capi[kSize], capj[kSize];
+  // in, pair lanes: 1/|ω_i|, 1/|ω_j| (inverse_spin_rate(), 0 for no spin), found once per
+  // element by the integrator (a wall lane finds its own from the spin relative to the wall).
+  alignas(64) double iwi[kSize], iwj[kSize];
   alignas(64) double aix[kSize], aiy[kSize], aiz[kSize], ajx[kSize], ajy[kSize], ajz[kSize], hasi[kSize], hasj[kSize];
   // in: the law of each lane (E*, G*, β, μ, √(S_t/S_n), μ_r, γ); filled once when all lanes share one.
   alignas(64) double E_star[kSize], G_star[kSize], beta[kSize], mu[kSize], root_st_over_sn[kSize], mu_r[kSize];

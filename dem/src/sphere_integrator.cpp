@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pb/dem/contact_law.hpp"
 #include "vector_clones.hpp"
 
 namespace pb::dem {
@@ -22,7 +23,8 @@ PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, d
                                        const double* __restrict inv_mass, const double* __restrict inv_inertia,
                                        const double* __restrict I, double* __restrict ex, const double* __restrict ref_x,
                                        ElementPos* __restrict xr,
-                                       ElementKin* __restrict kin, double* __restrict d2, double* __restrict finite) {
+                                       ElementKin* __restrict kin, double* __restrict spin_inv,
+                                       double* __restrict d2, double* __restrict finite) {
   const double h = 0.5 * dt;
   alignas(64) double hm[3 * kSphereChunk], ii3[3 * kSphereChunk], rv[3 * kSphereChunk],
       rw[3 * kSphereChunk], dx[3 * kSphereChunk];
@@ -78,6 +80,7 @@ PB_VECTOR_CLONES void kick_drift_chunk(int m, double dt, double* __restrict v, d
       kin[i].w[d] = w[d];
     }
     kin[i].roll_cap = std::sqrt(w2) * I[i] / dt;  // |L| = I|ω| at the force time, over dt
+    spin_inv[i] = inverse_spin_rate(w2);          // once per element, not in each of its contacts
   }
 }
 
@@ -116,7 +119,7 @@ DriftResult kick_drift_spheres(const SphereRun& s, double dt) {
     const double* ref_x = s.ref_x ? s.ref_x + 3 * c : s.force + 3 * c;  // untracked: any read-only array
     kick_drift_chunk(m, dt, s.v + 3 * c, s.L + 3 * c, s.x + 3 * c, s.q ? s.q + 4 * c : nullptr,
                      s.force + 3 * c, s.torque + 3 * c, s.inv_mass + c, s.inv_inertia + c, s.inertia + c,
-                     s.ex + 3 * c, ref_x, s.xr + c, s.kin + c, d2, finite);
+                     s.ex + 3 * c, ref_x, s.xr + c, s.kin + c, s.spin_inv + c, d2, finite);
     for (int i = 0; i < m; ++i) {
       if (s.ref_x) out.max_disp2 = std::max(out.max_disp2, d2[i]);
       if (finite[i] == 0.0 && out.first_bad < 0) out.first_bad = c + i;
@@ -126,17 +129,23 @@ DriftResult kick_drift_spheres(const SphereRun& s, double dt) {
 }
 
 KickResult kick_spheres(const SphereRun& s, double h, const double* mass) {
-  double energy[kSphereChunk], drift_v2[kSphereChunk];
+  double energy[kKickBlock], drift_v2[kKickBlock];
   KickResult out;
-  for (int c = 0; c < s.n; c += kSphereChunk) {
-    const int m = std::min(kSphereChunk, s.n - c);
+  for (int c = 0; c < s.n; c += kKickBlock) {
+    const int m = std::min(kKickBlock, s.n - c);
     kick_chunk(m, h, s.v + 3 * c, s.L + 3 * c, s.omega + 3 * c, s.force + 3 * c, s.torque + 3 * c, s.inv_mass + c,
                s.inv_inertia + c, mass + c, energy, drift_v2);
-    for (int i = 0; i < m; ++i) {
-      out.kinetic += energy[i];
+    // The energies in four running sums in a fixed order (one chain of dependent
+    // additions, 4 cycles per body, would take about as long as the kick itself).
+    double part[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = 0;
+    for (; i + 4 <= m; i += 4)
+      for (int l = 0; l < 4; ++l) part[l] += energy[i + l];
+    for (; i < m; ++i) part[0] += energy[i];
+    out.kinetic += (part[0] + part[1]) + (part[2] + part[3]);
+    for (i = 0; i < m; ++i)
       if (!(drift_v2[i] <= out.max_drift_v2))  // larger, or not a number: no bound
         out.max_drift_v2 = drift_v2[i] > out.max_drift_v2 ? drift_v2[i] : HUGE_VAL;
-    }
   }
   return out;
 }

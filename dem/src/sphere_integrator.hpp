@@ -8,9 +8,12 @@
 
 namespace pb::dem {
 
-/// Bodies per pass of the integrator: a pass's arrays stay in the L1 cache. The engine's
-/// force sum hands the final kick blocks of this size for the same reason.
+/// Bodies per pass of the drift: a pass's arrays stay in the L1 cache.
 inline constexpr int kSphereChunk = 256;
+/// Bodies per block of the engine's force sum, each block kicked as soon as it is summed:
+/// the forces and torques it has just written, the thread sums it read and the momenta the
+/// kick updates (about 6 KB at 32 bodies, 49 KB at 256) then stay in the L1 cache.
+inline constexpr int kKickBlock = 32;
 
 /// A run of n consecutive sphere bodies and their n consecutive elements. Body arrays hold
 /// 3 doubles per body (q: 4, in Eigen's x, y, z, w order); element arrays start at the run's
@@ -24,6 +27,7 @@ struct SphereRun {
   const double* ref_x;   ///< element centres at the last neighbour build (nullptr: not tracked)
   ElementPos* xr;        ///< x, y, z are written; r is constant
   ElementKin* kin;       ///< v, w and roll_cap are written; m is constant
+  double* spin_inv;      ///< 1/|ω| at the force time (inverse_spin_rate), written
 };
 
 struct DriftResult {
@@ -33,7 +37,8 @@ struct DriftResult {
 
 /// First half kick (v += F dt/2m, L += τ dt/2; ω is left to the final kick), drift (x += v dt,
 /// and if q is given q̇ = ½(0, ω)q to first order, renormalised), element centres, and the
-/// element records at the force time (v and ω predicted with the previous F and τ, |L|/dt).
+/// element records at the force time (v and ω predicted with the previous F and τ, |L|/dt,
+/// 1/|ω|).
 /// The engine adds the sub-stepped contacts' impulses (few bodies) around it.
 DriftResult kick_drift_spheres(const SphereRun& run, double dt);
 

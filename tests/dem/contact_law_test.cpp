@@ -176,6 +176,7 @@ TEST(ContactLaw, BatchKernelMatchesEvaluateContact) {
       lanes.wix[c] = wi[c].x(), lanes.wiy[c] = wi[c].y(), lanes.wiz[c] = wi[c].z(), lanes.wjx[c] = wj[c].x(), lanes.wjy[c] = wj[c].y(), lanes.wjz[c] = wj[c].z();
       lanes.xix[c] = hist[c].xi.x(), lanes.xiy[c] = hist[c].xi.y(), lanes.xiz[c] = hist[c].xi.z();
       lanes.capi[c] = capi[c], lanes.capj[c] = capj[c];
+      lanes.iwi[c] = inverse_spin_rate(wi[c].squaredNorm()), lanes.iwj[c] = inverse_spin_rate(wj[c].squaredNorm());
       lanes.aix[c] = ai[c].x(), lanes.aiy[c] = ai[c].y(), lanes.aiz[c] = ai[c].z(), lanes.hasi[c] = c % 2 ? 1.0 : 0.0;
       lanes.ajx[c] = aj[c].x(), lanes.ajy[c] = aj[c].y(), lanes.ajz[c] = aj[c].z(), lanes.hasj[c] = c % 3 ? 0.0 : 1.0;
     }
@@ -326,6 +327,7 @@ TEST(ContactLaw, CohesiveBatchKernelsMatchEvaluateContact) {
       b.ri[k] = ri[c], b.mi[k] = m[c];
       b.dvx[k] = dv[c].x(), b.dvy[k] = dv[c].y(), b.dvz[k] = dv[c].z();
       b.wix[k] = b.wiy[k] = b.wiz[k] = b.wjx[k] = b.wjy[k] = b.wjz[k] = 0.0;
+      b.iwi[k] = b.iwj[k] = 0.0;  // no spin
       b.xix[k] = hist[c].xi.x(), b.xiy[k] = hist[c].xi.y(), b.xiz[k] = hist[c].xi.z();
       b.capi[k] = b.capj[k] = HUGE_VAL, b.hasi[k] = b.hasj[k] = 0.0;
       b.E_star[k] = l.E_star, b.G_star[k] = l.G_star, b.beta[k] = l.beta, b.mu[k] = l.mu;
@@ -422,6 +424,7 @@ TEST(ContactLaw, BatchKernelSubstepsImpactsOnly) {
     b.dx[c] = 0, b.dy[c] = 0, b.dz[c] = 2 * r - delta, b.ri[c] = r, b.rj[c] = r, b.mi[c] = m, b.mj[c] = m;
     b.dvx[c] = 0, b.dvy[c] = 0, b.dvz[c] = -0.5;  // approaching at 0.5 m/s
     b.wix[c] = b.wiy[c] = b.wiz[c] = b.wjx[c] = b.wjy[c] = b.wjz[c] = 0;
+    b.iwi[c] = b.iwj[c] = 0;
     b.xix[c] = b.xiy[c] = b.xiz[c] = 0;
     b.capi[c] = b.capj[c] = HUGE_VAL;
     b.aix[c] = b.aiy[c] = b.aiz[c] = b.ajx[c] = b.ajy[c] = b.ajz[c] = 0, b.hasi[c] = 0, b.hasj[c] = 0;

@@ -138,6 +138,7 @@ struct Simulation::Impl {
   // pair instead of a dozen body arrays.
   std::vector<ElementPos> xr;
   std::vector<ElementKin> kin;
+  std::vector<double> spin_inv;              // per element: 1/|ω| of kin.w (0: not spinning), for ω̂ = ω/|ω|
   std::vector<int> elem_material;            // per element: its body's material
   std::vector<int> elem_has_arm;             // per element: 1 for a clump element (int: see collect_pairs)
   std::vector<Eigen::Vector3d> elem_arm;     // per element: centre − body centre (clumps; refreshed each step)

@@ -141,11 +141,11 @@ void Simulation::Impl::compute_forces(bool predicted, double kick, bool drift) {
     worst = std::max(worst, sink.worst);
     // Per body, in a fixed order over threads: gravity + Σ element forces, and the
     // element torques plus arm × force about the centre of mass.
-    // Plain spheres: element k is the body, no arm (the kick in blocks of the sphere
-    // integrator's chunk size, while the block's forces are in the L1 cache).
+    // Plain spheres: element k is the body, no arm (the kick in blocks of kKickBlock
+    // bodies, while the block's forces are in the L1 cache).
     auto sum_spheres = [&](int lo, int hi) {
-      for (int c0 = lo; c0 < hi; c0 += kSphereChunk) {
-        const int c1 = std::min(hi, c0 + kSphereChunk);
+      for (int c0 = lo; c0 < hi; c0 += kKickBlock) {
+        const int c1 = std::min(hi, c0 + kKickBlock);
         const int k0 = body_first[c0], k1 = k0 + (c1 - c0);
         const int only = sole_writer(k0, k1);
         if (only >= 0) {  // most blocks: one thread wrote them all, none of the others any

@@ -38,6 +38,7 @@ void Simulation::Impl::refresh_body_constants() {
   }
   xr.resize(e.size());
   kin.resize(e.size());
+  spin_inv.resize(e.size());
   elem_material.resize(e.size());
   elem_arm.assign(e.size(), Eigen::Vector3d::Zero());
   elem_has_arm.resize(e.size());
@@ -59,6 +60,7 @@ void Simulation::Impl::refresh_records(int i, const Eigen::Matrix3d* R) {  // R:
   const Eigen::Vector3d w = R ? omega_of(i, *R, L) : omega_of(i, b.q[i], L);
   // |L| at the force time over dt (for a sphere I|ω|, as the sphere integrator computes it)
   const double cap = (sphere ? w.norm() * b.inertia[i].x() : L.norm()) / dt;
+  const double w_inv = inverse_spin_rate(w.x() * w.x() + w.y() * w.y() + w.z() * w.z());  // as the sphere integrator
   const int first = body_first[i];
   const int last = sphere ? first + 1 : body_end(i);
   for (int k = first; k < last; ++k) {
@@ -69,6 +71,7 @@ void Simulation::Impl::refresh_records(int i, const Eigen::Matrix3d* R) {  // R:
     r.w = w;
     r.m = b.mass[i];
     r.roll_cap = cap;
+    spin_inv[k] = w_inv;
   }
 }
 
@@ -154,7 +157,7 @@ SphereRun Simulation::Impl::sphere_run(int lo, int hi, bool track) {
   r.force = b.force[lo].data(), r.torque = b.torque[lo].data();
   r.inv_mass = &inv_mass[lo], r.inertia = &sphere_inertia[lo], r.inv_inertia = &sphere_inv_inertia[lo];
   r.ex = e.x[k].data(), r.ref_x = track ? nl.ref_x[k].data() : nullptr;
-  r.xr = &xr[k], r.kin = &kin[k];
+  r.xr = &xr[k], r.kin = &kin[k], r.spin_inv = &spin_inv[k];
   return r;
 }
 

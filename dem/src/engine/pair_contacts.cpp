@@ -38,6 +38,7 @@ void Simulation::Impl::pair_contacts(const PairRef* pairs, std::size_t np, Sink&
                                      const PairLaw* uniform) {
   const ElementPos* __restrict x = xr.data();
   const ElementKin* __restrict ek = kin.data();
+  const double* __restrict w_inv = spin_inv.data();
   const int* __restrict partner = nl.j.data();
   ContactHistory* __restrict hist = nl.history.data();
   std::uint8_t* __restrict active = nl.active.data();
@@ -47,19 +48,23 @@ void Simulation::Impl::pair_contacts(const PairRef* pairs, std::size_t np, Sink&
   else if (pb.uniform_law != uniform) pb.fill_law(*uniform);
   pb.acc = body_accelerations();
   const bool arms = !general_bodies.empty();  // some elements belong to clumps
+  std::size_t contacts = 0;  // counted here, not in the sink: stores to F and T could alias it
   for (std::size_t start = 0; start < np;) {
     int n = 0;
     bool cohesive = false;
-    int lane_i[PairBatch::kSize], lane_k[PairBatch::kSize];
+    // The batch's lanes (their elements straight into the batch's ei, ej), then their inputs
+    // in short loops of a few fields each (one loop gathering them all keeps more live values
+    // than there are registers). The loops are bound by their stores: a JKR mark is stored
+    // only in batches with a JKR lane (the kernel reads them only there).
+    int* const lane_i = pb.ei;
+    int* const lane_j = pb.ej;
+    int lane_k[PairBatch::kSize];
     for (; start < np && n < PairBatch::kSize; ++start) {
       const int i = pairs[start].i, k = pairs[start].k, j = partner[k];
-      const ElementKin& ki = ek[i];
-      const ElementKin& kj = ek[j];
-      const ElementPos& pi = x[i];
-      const ElementPos& pj = x[j];
       const PairLaw& law = uniform ? *uniform : sc.materials.law(elem_material[i], elem_material[j]);
-      const bool jkr = law.gamma > 0.0;
-      if (jkr) {
+      if (law.gamma > 0.0) {  // JKR
+        const ElementPos& pi = x[i];
+        const ElementPos& pj = x[j];
         ContactHistory& h = hist[k];
         const double R_eff = pi.r * pj.r / (pi.r + pj.r);
         auto overlap = [&] {  // as the kernel computes it
@@ -71,47 +76,63 @@ void Simulation::Impl::pair_contacts(const PairRef* pairs, std::size_t np, Sink&
           active[k] = 0;
           continue;
         }
+        if (!cohesive)
+          for (int c = 0; c < n; ++c) pb.set_jkr(c, false);
         pb.set_jkr(n, true, h.bonded, jkr_start(h, R_eff, law.E_star, law.gamma, overlap));
         cohesive = true;
-      } else {
+      } else if (cohesive) {
         pb.set_jkr(n, false);
-      }
-      lane_i[n] = i;
-      lane_k[n] = k;
-      pb.dx[n] = pi.x - pj.x, pb.dy[n] = pi.y - pj.y, pb.dz[n] = pi.z - pj.z;
-      pb.ri[n] = pi.r, pb.rj[n] = pj.r, pb.mi[n] = ki.m, pb.mj[n] = kj.m;
-      pb.dvx[n] = ki.v.x() - kj.v.x(), pb.dvy[n] = ki.v.y() - kj.v.y(), pb.dvz[n] = ki.v.z() - kj.v.z();
-      pb.wix[n] = ki.w.x(), pb.wiy[n] = ki.w.y(), pb.wiz[n] = ki.w.z();
-      pb.wjx[n] = kj.w.x(), pb.wjy[n] = kj.w.y(), pb.wjz[n] = kj.w.z();
-      const Eigen::Vector3d& xi = hist[k].xi;
-      pb.xix[n] = xi.x(), pb.xiy[n] = xi.y(), pb.xiz[n] = xi.z();
-      pb.capi[n] = ki.roll_cap, pb.capj[n] = kj.roll_cap;
-      if (sc.substep_normal) {
-        pb.ei[n] = i, pb.ej[n] = j;
-        pb.ongoing[n] = active[k], pb.fprev[n] = hist[k].fn_step, pb.steps_left[n] = hist[k].sub_steps_left;
-      }
-      if (arms) {
-        pb.hasi[n] = elem_has_arm[i], pb.hasj[n] = elem_has_arm[j];
-        if (elem_has_arm[i]) pb.aix[n] = elem_arm[i].x(), pb.aiy[n] = elem_arm[i].y(), pb.aiz[n] = elem_arm[i].z();
-        if (elem_has_arm[j]) pb.ajx[n] = elem_arm[j].x(), pb.ajy[n] = elem_arm[j].y(), pb.ajz[n] = elem_arm[j].z();
       }
       if (!uniform) {
         pb.E_star[n] = law.E_star, pb.G_star[n] = law.G_star, pb.beta[n] = law.beta, pb.mu[n] = law.mu;
         pb.root_st_over_sn[n] = law.root_st_over_sn, pb.mu_r[n] = law.mu_r, pb.gamma[n] = law.gamma;
       }
+      lane_i[n] = i, lane_j[n] = j, lane_k[n] = k;
       ++n;
     }
+    for (int c = 0; c < n; ++c) {
+      const ElementPos& pi = x[lane_i[c]];
+      const ElementPos& pj = x[lane_j[c]];
+      pb.dx[c] = pi.x - pj.x, pb.dy[c] = pi.y - pj.y, pb.dz[c] = pi.z - pj.z;
+      pb.ri[c] = pi.r, pb.rj[c] = pj.r;
+    }
+    for (int c = 0; c < n; ++c) {
+      const ElementKin& ki = ek[lane_i[c]];
+      const ElementKin& kj = ek[lane_j[c]];
+      pb.mi[c] = ki.m, pb.mj[c] = kj.m;
+      pb.dvx[c] = ki.v.x() - kj.v.x(), pb.dvy[c] = ki.v.y() - kj.v.y(), pb.dvz[c] = ki.v.z() - kj.v.z();
+      pb.wix[c] = ki.w.x(), pb.wiy[c] = ki.w.y(), pb.wiz[c] = ki.w.z();
+      pb.wjx[c] = kj.w.x(), pb.wjy[c] = kj.w.y(), pb.wjz[c] = kj.w.z();
+      pb.capi[c] = ki.roll_cap, pb.capj[c] = kj.roll_cap;
+      pb.iwi[c] = w_inv[lane_i[c]], pb.iwj[c] = w_inv[lane_j[c]];
+    }
+    for (int c = 0; c < n; ++c) {
+      const Eigen::Vector3d& xi = hist[lane_k[c]].xi;
+      pb.xix[c] = xi.x(), pb.xiy[c] = xi.y(), pb.xiz[c] = xi.z();
+    }
+    if (sc.substep_normal)
+      for (int c = 0; c < n; ++c) {
+        const int k = lane_k[c];
+        pb.ongoing[c] = active[k], pb.fprev[c] = hist[k].fn_step, pb.steps_left[c] = hist[k].sub_steps_left;
+      }
+    if (arms)
+      for (int c = 0; c < n; ++c) {
+        const int i = lane_i[c], j = lane_j[c];
+        pb.hasi[c] = elem_has_arm[i], pb.hasj[c] = elem_has_arm[j];
+        if (elem_has_arm[i]) pb.aix[c] = elem_arm[i].x(), pb.aiy[c] = elem_arm[i].y(), pb.aiz[c] = elem_arm[i].z();
+        if (elem_has_arm[j]) pb.ajx[c] = elem_arm[j].x(), pb.ajy[c] = elem_arm[j].y(), pb.ajz[c] = elem_arm[j].z();
+      }
     if (hertz_mindlin_batch(pb, n, dt, sink.limit, arms, cohesive, sc.substep_normal) > 0)
       for (int c = 0; c < n; ++c)
         if (pb.touching[c] != 0.0) sink.overlap(pb.delta[c], std::min(pb.ri[c], pb.rj[c]));
     for (int c = 0; c < n; ++c) {
-      const int i = lane_i[c], k = lane_k[c], j = partner[k];
+      const int i = lane_i[c], j = lane_j[c], k = lane_k[c];
       const bool touching = pb.touching[c] != 0.0;
       if (cohesive && pb.jkr[c] != 0.0) jkr_keep(hist[k], touching, pb.jkr_root[c]);
       hist[k].xi = {pb.xix[c], pb.xiy[c], pb.xiz[c]};
       active[k] = touching;
       if (!touching) continue;
-      ++sink.contacts;
+      ++contacts;
       F[i] += Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
       F[j] -= Eigen::Vector3d(pb.fx[c], pb.fy[c], pb.fz[c]);
       T[i] += Eigen::Vector3d(pb.tix[c], pb.tiy[c], pb.tiz[c]);
@@ -126,6 +147,7 @@ void Simulation::Impl::pair_contacts(const PairRef* pairs, std::size_t np, Sink&
       }
     }
   }
+  sink.contacts += contacts;
 }
 
 }  // namespace pb::dem
