@@ -219,7 +219,13 @@ template <bool kArms, bool kWall, bool kCohesive, bool kSub>
     b.touching[c] = touching ? 1.0 : 0.0;
     over += touching && delta > overlap_limit * (kWall ? b.ri[c] : std::min(b.ri[c], b.rj[c]));
   }
-  if constexpr (kSub) substep_lanes<kWall>(b, n, dt);
+  // Most batches have no impulse lane (none sub-stepped, none ending its sub-steps): their
+  // lanes are then not scanned again.
+  if constexpr (kSub) {
+    int impulses = 0;
+    for (int c = 0; c < n; ++c) impulses += b.impulse[c] != 0.0;
+    if (impulses > 0) substep_lanes<kWall>(b, n, dt);
+  }
   return over;
 }
 
