@@ -54,8 +54,8 @@ void Simulation::Impl::pair_contacts(const PairRef* pairs, std::size_t np, Sink&
     bool cohesive = false;
     // The batch's lanes (their elements straight into the batch's ei, ej), then their inputs
     // in short loops of a few fields each (one loop gathering them all keeps more live values
-    // than there are registers). The loops are bound by their stores: a JKR mark is stored
-    // only in batches with a JKR lane (the kernel reads them only there).
+    // than there are registers). Their cost follows their stores, so a JKR mark is stored only
+    // in batches with a JKR lane (the kernel reads the marks only there).
     int* const lane_i = pb.ei;
     int* const lane_j = pb.ej;
     int lane_k[PairBatch::kSize];
