@@ -74,6 +74,18 @@ struct PairBatch {
     jkr_bonded[c] = bonded ? 1.0 : 0.0;
     jkr_root[c] = start;
   }
+  /// The marks of a batch being filled, written only once it has a JKR lane (`cohesive`:
+  /// the kernel reads them only then): lane c a JKR lane, the lanes before it marked Hertz
+  /// if it is the batch's first; or lane c a Hertz lane.
+  void mark_jkr_lane(int c, bool& cohesive, bool bonded, double start) {
+    if (!cohesive)
+      for (int l = 0; l < c; ++l) set_jkr(l, false);
+    set_jkr(c, true, bonded, start);
+    cohesive = true;
+  }
+  void mark_hertz_lane(int c, bool cohesive) {
+    if (cohesive) set_jkr(c, false);
+  }
 };
 
 /// Evaluates lanes [0, n) of `b`: Hertz–Mindlin, and with `cohesive` the JKR lanes (jkr = 1)

@@ -55,7 +55,7 @@ void Simulation::Impl::pair_contacts(const PairRef* pairs, std::size_t np, Sink&
     // The batch's lanes (their elements straight into the batch's ei, ej), then their inputs
     // in short loops of a few fields each (one loop gathering them all keeps more live values
     // than there are registers). Their cost follows their stores, so a JKR mark is stored only
-    // in batches with a JKR lane (the kernel reads the marks only there).
+    // in batches with a JKR lane (PairBatch::mark_jkr_lane).
     int* const lane_i = pb.ei;
     int* const lane_j = pb.ej;
     int lane_k[PairBatch::kSize];
@@ -76,12 +76,9 @@ void Simulation::Impl::pair_contacts(const PairRef* pairs, std::size_t np, Sink&
           active[k] = 0;
           continue;
         }
-        if (!cohesive)
-          for (int c = 0; c < n; ++c) pb.set_jkr(c, false);
-        pb.set_jkr(n, true, h.bonded, jkr_start(h, R_eff, law.E_star, law.gamma, overlap));
-        cohesive = true;
-      } else if (cohesive) {
-        pb.set_jkr(n, false);
+        pb.mark_jkr_lane(n, cohesive, h.bonded, jkr_start(h, R_eff, law.E_star, law.gamma, overlap));
+      } else {
+        pb.mark_hertz_lane(n, cohesive);
       }
       if (!uniform) {
         pb.E_star[n] = law.E_star, pb.G_star[n] = law.G_star, pb.beta[n] = law.beta, pb.mu[n] = law.mu;

@@ -49,10 +49,9 @@ void Simulation::Impl::add_wall_lane(WallLanes& w, int i, const Eigen::Vector3d&
   PairBatch& pb = *w.pb;
   const int n = w.n++;
   if (law.gamma > 0.0) {
-    pb.set_jkr(n, true, h.bonded, jkr_start(h, xr[i].r, law.E_star, law.gamma, [&] { return xr[i].r - gap; }));
-    w.cohesive = true;
+    pb.mark_jkr_lane(n, w.cohesive, h.bonded, jkr_start(h, xr[i].r, law.E_star, law.gamma, [&] { return xr[i].r - gap; }));
   } else {
-    pb.set_jkr(n, false);
+    pb.mark_hertz_lane(n, w.cohesive);
   }
   w.history[n] = h;
   const Eigen::Vector3d& xi = h.xi;
